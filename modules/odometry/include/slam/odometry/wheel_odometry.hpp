@@ -1,0 +1,59 @@
+#pragma once
+#include <mrpt/poses/CPose2D.h>
+
+#include <string>
+#include <vector>
+
+#include "slam/io/sensor_log.hpp"
+
+namespace slam::odometry {
+
+struct OdometryOptions {
+  double meters_per_tick = 0.0022;  ///< wheel travel per encoder tick
+  double track_width = 0.476;       ///< m; yaw rate from the wheels where the IMU has no data
+  bool use_imu = true;              ///< yaw rate from the IMU z axis (else from the wheels)
+  double imu_cutoff_hz = 10.0;      ///< low-pass cut-off for the gyro; <= 0 disables
+};
+
+/// Motion over one encoder interval (t - dt, t].
+struct MotionStep {
+  double t = 0, dt = 0;
+  double v = 0;  ///< m/s, mean of right and left wheel speeds
+  double w = 0;  ///< rad/s
+  bool yaw_from_imu = false;
+};
+
+struct TimedPose {
+  double t = 0;
+  mrpt::poses::CPose2D pose;
+};
+
+/// Zero-phase second-order Butterworth low-pass (forward and backward), at
+/// the samples' median rate. Offline data, so no lag is the right trade.
+std::vector<double> lowpass(const std::vector<double>& t, const std::vector<double>& x, double cutoff_hz);
+
+/// Linear speed from the encoders (right = (FR+RR)/2, left = (FL+RL)/2) and
+/// yaw rate from the low-passed IMU z gyro, averaged over each encoder
+/// interval. Intervals not fully covered by IMU samples (the real IMU starts
+/// ~0.3 s late and ends ~2 s early) take the wheels' yaw rate
+/// (right - left)/track_width instead; `imu_fallback_steps` counts them.
+std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOptions& o,
+                                     std::size_t* imu_fallback_steps = nullptr);
+
+/// Dead reckoning with the discrete model, one pose per encoder stamp
+/// (the first is `start` at the first stamp).
+std::vector<TimedPose> dead_reckoning(const std::vector<MotionStep>& steps,
+                                      const mrpt::poses::CPose2D& start = {});
+
+/// Path length over the encoder data, m.
+double path_length(const std::vector<MotionStep>& steps);
+
+/// The pose at time t, interpolated linearly (heading on the shortest arc);
+/// held constant outside the trajectory's span.
+mrpt::poses::CPose2D interpolate(const std::vector<TimedPose>& trajectory, double t);
+
+/// Odometry poses from the platform's own reports (CARMEN ODOM lines,
+/// rawlog odometry) as a trajectory.
+std::vector<TimedPose> from_odometry_observations(const io::SensorLog& log);
+
+}  // namespace slam::odometry

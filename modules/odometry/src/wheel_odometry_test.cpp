@@ -1,0 +1,140 @@
+#include "slam/odometry/wheel_odometry.hpp"
+
+#include <gtest/gtest.h>
+#include <mrpt/math/wrap2pi.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "slam/io/ece276a.hpp"
+#include "test_support.hpp"
+
+using namespace slam;
+
+namespace {
+
+io::SensorLog synthetic_log(double v, double w, double seconds, double imu_late, double imu_early) {
+  io::SensorLog log;
+  const double dt = 0.025, tick = 0.0022, track = 0.476;
+  double right = 0, left = 0;  // exact travel in ticks; counts carry the rounding
+  int right_ticks = 0, left_ticks = 0;
+  for (double t = dt; t <= seconds + 1e-9; t += dt) {
+    right += (v + w * track / 2) * dt / tick;
+    left += (v - w * track / 2) * dt / tick;
+    io::EncoderSample e;
+    e.t = 100 + t;
+    e.fr = e.rr = static_cast<int>(std::lround(right)) - right_ticks;
+    e.fl = e.rl = static_cast<int>(std::lround(left)) - left_ticks;
+    right_ticks += e.fr;
+    left_ticks += e.fl;
+    log.encoders.push_back(e);
+  }
+  for (double t = imu_late; t <= seconds - imu_early; t += 0.01) {
+    auto m = mrpt::obs::CObservationIMU::Create();
+    m->timestamp = io::from_seconds(100 + t);
+    m->set(mrpt::obs::IMU_WZ, w);
+    log.imu.push_back(m);
+  }
+  return log;
+}
+
+}  // namespace
+
+TEST(WheelOdometry, LowpassKeepsConstantsAndDampsNoise) {
+  std::vector<double> t, x, noisy;
+  for (int i = 0; i < 1000; ++i) {
+    t.push_back(i * 0.01);
+    x.push_back(2.0);
+    noisy.push_back(i % 2 ? 1.0 : -1.0);  // 50 Hz square wave
+  }
+  for (double v : odometry::lowpass(t, x, 10)) EXPECT_NEAR(v, 2.0, 1e-9);
+  const auto y = odometry::lowpass(t, noisy, 10);
+  for (std::size_t i = 100; i < 900; ++i) EXPECT_LT(std::abs(y[i]), 0.05);
+}
+
+TEST(WheelOdometry, CircleFromEncodersAndImuWithImuGaps) {
+  const double v = 0.5, w = 0.4;
+  const auto log = synthetic_log(v, w, 10.0, 0.3, 2.0);
+  std::size_t fallback = 0;
+  odometry::OdometryOptions o;
+  const auto steps = odometry::motion_steps(log, o, &fallback);
+  ASSERT_EQ(steps.size(), log.encoders.size());
+  EXPECT_GT(fallback, 80u);  // ~0.3 s at the start and ~2 s at the end
+  EXPECT_LT(fallback, 100u);
+  EXPECT_NEAR(odometry::path_length(steps), v * 10.0, 0.01);
+  const auto path = odometry::dead_reckoning(steps);
+  // A circle of radius v/w traversed for 10 s.
+  const double R = v / w, th = w * 10.0;
+  EXPECT_NEAR(path.back().pose.x(), R * std::sin(th), 0.02);
+  EXPECT_NEAR(path.back().pose.y(), R * (1 - std::cos(th)), 0.02);
+  EXPECT_NEAR(mrpt::math::wrapToPi(path.back().pose.phi() - th), 0.0, 0.01);
+}
+
+TEST(WheelOdometry, InterpolatesOnShortestArc) {
+  std::vector<odometry::TimedPose> tr = {{0.0, {0, 0, 3.0}}, {1.0, {1, 2, -3.0}}};
+  const auto p = odometry::interpolate(tr, 0.5);
+  EXPECT_NEAR(p.x(), 0.5, 1e-12);
+  EXPECT_NEAR(p.y(), 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(p.phi()), M_PI, 1e-9);
+  EXPECT_EQ(odometry::interpolate(tr, -5).x(), 0.0);
+  EXPECT_EQ(odometry::interpolate(tr, 5).y(), 2.0);
+}
+
+class RealDeadReckoning : public ::testing::TestWithParam<int> {};
+
+TEST_P(RealDeadReckoning, MatchesIndependentComputation) {
+  const std::string data = test::data_dir();
+  if (data.empty()) GTEST_SKIP() << "real data folder " << SLAM_DATA_DIR << " is absent";
+  io::Ece276aOptions lo;
+  lo.folder = data + "/ucsd-ece276a-pr2";
+  lo.dataset = GetParam();
+  lo.lidar = false;
+  const auto log = io::load_ece276a(lo);
+  odometry::OdometryOptions o;
+  o.imu_cutoff_hz = 0;  // the independent computation below does not filter
+  const auto steps = odometry::motion_steps(log, o);
+  if (GetParam() == 20) {
+    // 95.86 m of net travel; wheel jitter backwards adds 0.018 m of path.
+    EXPECT_NEAR(odometry::path_length(steps), 95.86, 0.02);
+  }
+  const auto path = odometry::dead_reckoning(steps);
+
+  // Independent: Euler-integrate the yaw from the raw IMU samples (trapezoid),
+  // then step with midpoint headings; the wheels' yaw rate outside the IMU span.
+  std::vector<double> it, iw;
+  for (const auto& m : log.imu) {
+    it.push_back(io::to_seconds(m->timestamp));
+    iw.push_back(m->get(mrpt::obs::IMU_WZ));
+  }
+  double x = 0, y = 0, th = 0, prev = log.encoders[0].t - (log.encoders[1].t - log.encoders[0].t);
+  std::size_t k = 0;
+  for (const auto& e : log.encoders) {
+    const double d = 0.0022 * (e.fr + e.rr + e.fl + e.rl) / 4.0;
+    double dth;
+    if (prev >= it.front() && e.t <= it.back()) {
+      // Fine sampling of the linear interpolant of the gyro.
+      dth = 0;
+      const int n = 50;
+      for (int s = 0; s < n; ++s) {
+        const double tm = prev + (s + 0.5) * (e.t - prev) / n;
+        while (k + 1 < it.size() && it[k + 1] < tm) ++k;
+        const double f = (tm - it[k]) / (it[k + 1] - it[k]);
+        dth += (iw[k] + f * (iw[k + 1] - iw[k])) * (e.t - prev) / n;
+      }
+    } else {
+      dth = 0.0022 * ((e.fr + e.rr) - (e.fl + e.rl)) / 2.0 / o.track_width;
+    }
+    x += d * std::cos(th + dth / 2);
+    y += d * std::sin(th + dth / 2);
+    th += dth;
+    prev = e.t;
+  }
+  const auto& end = path.back().pose;
+  // sinc(w tau / 2) differs from 1 by < 1e-4 at these rates.
+  EXPECT_NEAR(end.x(), x, 0.02);
+  EXPECT_NEAR(end.y(), y, 0.02);
+  EXPECT_NEAR(mrpt::math::wrapToPi(end.phi() - th), 0.0, 1e-3);
+  std::cout << "set " << GetParam() << " dead-reckoning end pose " << end << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Sets, RealDeadReckoning, ::testing::Values(20, 21));

@@ -1,0 +1,1 @@
+# Filled by the rbpf_slam issue.

@@ -1,0 +1,6 @@
+# Shared helpers for the GoogleTest suites, plus end-to-end tests of slam_app.
+add_library(slam_test_support STATIC support/test_support.cpp)
+target_include_directories(slam_test_support PUBLIC support)
+target_link_libraries(slam_test_support PUBLIC GTest::gtest)
+target_compile_definitions(slam_test_support PRIVATE SLAM_DATA_DIR="${SLAM_DATA_DIR}")
+slam_warnings(slam_test_support)
