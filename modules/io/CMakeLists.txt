@@ -8,6 +8,7 @@ add_library(slam_io
   src/sensor_log.cpp
   src/ece276a.cpp
   src/images.cpp
+  src/tum.cpp
 )
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
@@ -18,3 +19,4 @@ slam_warnings(slam_io)
 
 slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
+slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
