@@ -1,1 +1,15 @@
-# slam_app
+add_library(slam_app_lib STATIC
+  option_table.cpp
+  app_config.cpp
+  progress.cpp
+  pipeline.cpp
+)
+target_include_directories(slam_app_lib PUBLIC .)
+target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry mrpt::config Threads::Threads)
+slam_warnings(slam_app_lib)
+
+add_executable(slam_app main.cpp)
+target_link_libraries(slam_app PRIVATE slam_app_lib)
+slam_warnings(slam_app)
+
+slam_test(slam_app_options_test SOURCES option_table_test.cpp LIBS slam_app_lib)

@@ -9,6 +9,7 @@ add_library(slam_io
   src/ece276a.cpp
   src/images.cpp
   src/tum.cpp
+  src/map_image.cpp
 )
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
