@@ -1,0 +1,18 @@
+# Trajectory evaluator: Kuemmerle et al. relation metric, ATE (SE(2)-aligned), RPE.
+add_library(slam_eval_lib STATIC src/trajectory_eval.cpp)
+add_library(slam::eval ALIAS slam_eval_lib)
+target_include_directories(slam_eval_lib PUBLIC include)
+target_link_libraries(slam_eval_lib PUBLIC slam::io mrpt::poses)
+slam_warnings(slam_eval_lib)
+
+add_executable(slam_eval src/main.cpp)
+target_link_libraries(slam_eval PRIVATE slam_eval_lib)
+slam_warnings(slam_eval)
+
+slam_test(slam_eval_test
+  SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp
+  LIBS slam_eval_lib ZLIB::ZLIB)
+if(TARGET slam_eval_test)
+  add_dependencies(slam_eval_test slam_eval)
+  target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>")
+endif()

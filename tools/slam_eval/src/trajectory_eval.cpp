@@ -1,0 +1,410 @@
+#include "slam/eval/trajectory_eval.hpp"
+
+#include <mrpt/math/wrap2pi.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "slam/io/error.hpp"
+
+namespace slam::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+double rot_deg_abs(double phi) { return std::abs(mrpt::math::wrapToPi(phi)) * kRadToDeg; }
+
+// Parses a whole token as a finite double, or returns false.
+bool parse_double(const std::string& tok, double* out) {
+  if (tok.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(tok.c_str(), &end);
+  if (end != tok.c_str() + tok.size() || errno == ERANGE) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+Trajectory2D to_planar(const std::vector<slam::io::TumPose>& poses) {
+  Trajectory2D out;
+  out.reserve(poses.size());
+  for (const auto& p : poses) out.push_back({p.t, mrpt::poses::CPose2D(p.pose.x(), p.pose.y(), p.pose.yaw())});
+  return out;
+}
+
+Trajectory2D read_planar_tum(const std::string& path) { return to_planar(slam::io::read_tum(path)); }
+
+std::vector<Relation> parse_relations(std::istream& in, const std::string& name) {
+  std::vector<Relation> out;
+  std::string line;
+  std::size_t n = 0;
+  static const char* kFields[8] = {"timestamp1", "timestamp2", "x", "y", "z", "roll", "pitch", "yaw"};
+  while (std::getline(in, line)) {
+    ++n;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = "line " + std::to_string(n) + ": ";
+    std::istringstream ss(line);
+    std::vector<std::string> tok;
+    for (std::string s; ss >> s;) tok.push_back(s);
+    if (tok.size() != 8)
+      slam::io::fail(name, where + "expected 8 fields 'timestamp1 timestamp2 x y z roll pitch yaw', got " +
+                               std::to_string(tok.size()));
+    double v[8];
+    for (int i = 0; i < 8; ++i) {
+      if (!parse_double(tok[i], &v[i]))
+        slam::io::fail(name, where + "field " + std::to_string(i + 1) + " (" + kFields[i] + ") '" + tok[i] +
+                                 "' is not a number");
+      if (!std::isfinite(v[i]))
+        slam::io::fail(name, where + "field " + std::to_string(i + 1) + " (" + kFields[i] + ") is not finite");
+    }
+    Relation r;
+    r.t1 = v[0];
+    r.t2 = v[1];
+    r.delta = mrpt::poses::CPose2D(v[2], v[3], v[7]);
+    r.line = n;
+    out.push_back(r);
+  }
+  if (in.bad()) slam::io::fail(name, "read error");
+  return out;
+}
+
+std::vector<Relation> read_relations(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) slam::io::fail(path, "file not found or unreadable");
+  return parse_relations(in, path);
+}
+
+Stats compute_stats(std::vector<double> values) {
+  Stats s;
+  s.n = values.size();
+  if (values.empty()) {
+    s.mean = s.std = s.rmse = s.median = s.min = s.max = kNaN;
+    return s;
+  }
+  const double n = static_cast<double>(values.size());
+  double sum = 0, sum_sq = 0;
+  for (double v : values) {
+    sum += v;
+    sum_sq += v * v;
+  }
+  s.mean = sum / n;
+  double var = 0;
+  for (double v : values) var += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(var / n);
+  s.rmse = std::sqrt(sum_sq / n);
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  s.median = values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
+  s.min = values.front();
+  s.max = values.back();
+  return s;
+}
+
+Trajectory2D sort_by_stamp(Trajectory2D traj) {
+  std::stable_sort(traj.begin(), traj.end(),
+                   [](const StampedPose2D& a, const StampedPose2D& b) { return a.t < b.t; });
+  return traj;
+}
+
+long find_nearest(const Trajectory2D& sorted, double t, double tolerance) {
+  if (sorted.empty()) return -1;
+  const auto it = std::lower_bound(sorted.begin(), sorted.end(), t,
+                                   [](const StampedPose2D& p, double v) { return p.t < v; });
+  long best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  if (it != sorted.begin()) {
+    const auto prev = it - 1;
+    best = static_cast<long>(prev - sorted.begin());
+    best_d = t - prev->t;
+  }
+  if (it != sorted.end() && it->t - t < best_d) {
+    best = static_cast<long>(it - sorted.begin());
+    best_d = it->t - t;
+  }
+  return best_d <= tolerance ? best : -1;
+}
+
+RelationResult evaluate_relations(const Trajectory2D& estimate, const std::vector<Relation>& relations,
+                                  double tolerance) {
+  const Trajectory2D sorted = sort_by_stamp(estimate);
+  RelationResult r;
+  r.total = relations.size();
+  std::vector<double> tr, rot, tr2, rot2;
+  for (std::size_t k = 0; k < relations.size(); ++k) {
+    const Relation& rel = relations[k];
+    const long i = find_nearest(sorted, rel.t1, tolerance);
+    const long j = find_nearest(sorted, rel.t2, tolerance);
+    if (i < 0 || j < 0) {
+      r.unmatched_index.push_back(k);
+      continue;
+    }
+    // MRPT: a - b == b^-1 (+) a.
+    const mrpt::poses::CPose2D delta = sorted[j].pose - sorted[i].pose;  // x(t1)^-1 (+) x(t2)
+    const mrpt::poses::CPose2D eps = delta - rel.delta;                  // d_ref^-1 (+) d
+    RelationError e;
+    e.index = k;
+    e.trans = std::hypot(eps.x(), eps.y());
+    e.rot_deg = rot_deg_abs(eps.phi());
+    r.errors.push_back(e);
+    tr.push_back(e.trans);
+    rot.push_back(e.rot_deg);
+    tr2.push_back(e.trans * e.trans);
+    rot2.push_back(e.rot_deg * e.rot_deg);
+  }
+  r.evaluated = r.errors.size();
+  r.unmatched = r.unmatched_index.size();
+  r.trans = compute_stats(tr);
+  r.rot_deg = compute_stats(rot);
+  r.trans_sq = compute_stats(tr2);
+  r.rot_sq_deg = compute_stats(rot2);
+  return r;
+}
+
+Association associate(const Trajectory2D& estimate, const Trajectory2D& ground_truth, double tolerance) {
+  const Trajectory2D gt = sort_by_stamp(ground_truth);
+  Association a;
+  for (const auto& p : sort_by_stamp(estimate)) {
+    const long i = find_nearest(gt, p.t, tolerance);
+    if (i < 0) {
+      ++a.unassociated;
+      continue;
+    }
+    a.estimate.push_back(p);
+    a.ground_truth.push_back(gt[i]);
+  }
+  return a;
+}
+
+mrpt::poses::CPose2D align_se2(const Trajectory2D& from, const Trajectory2D& to) {
+  const std::size_t n = std::min(from.size(), to.size());
+  if (n == 0) return {};
+  double px = 0, py = 0, qx = 0, qy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    px += from[i].pose.x();
+    py += from[i].pose.y();
+    qx += to[i].pose.x();
+    qy += to[i].pose.y();
+  }
+  px /= n;
+  py /= n;
+  qx /= n;
+  qy /= n;
+  // For centred points p', q': maximise sum q'.(R p') -> theta = atan2(sum p' x q', sum p'.q').
+  double s_dot = 0, s_cross = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ax = from[i].pose.x() - px, ay = from[i].pose.y() - py;
+    const double bx = to[i].pose.x() - qx, by = to[i].pose.y() - qy;
+    s_dot += ax * bx + ay * by;
+    s_cross += ax * by - ay * bx;
+  }
+  const double theta = (s_dot == 0 && s_cross == 0) ? 0.0 : std::atan2(s_cross, s_dot);
+  const double c = std::cos(theta), s = std::sin(theta);
+  return mrpt::poses::CPose2D(qx - (c * px - s * py), qy - (s * px + c * py), theta);
+}
+
+AteResult evaluate_ate(const Trajectory2D& estimate, const Trajectory2D& ground_truth, double tolerance) {
+  const Association a = associate(estimate, ground_truth, tolerance);
+  AteResult r;
+  r.estimate_poses = estimate.size();
+  r.associated = a.estimate.size();
+  r.unassociated = a.unassociated;
+  r.alignment = align_se2(a.estimate, a.ground_truth);
+  std::vector<double> al, un, al_rot, un_rot;
+  for (std::size_t i = 0; i < a.estimate.size(); ++i) {
+    const auto& e = a.estimate[i].pose;
+    const auto& g = a.ground_truth[i].pose;
+    const mrpt::poses::CPose2D ea = r.alignment + e;
+    al.push_back(std::hypot(ea.x() - g.x(), ea.y() - g.y()));
+    un.push_back(std::hypot(e.x() - g.x(), e.y() - g.y()));
+    al_rot.push_back(rot_deg_abs(ea.phi() - g.phi()));
+    un_rot.push_back(rot_deg_abs(e.phi() - g.phi()));
+  }
+  r.aligned = compute_stats(al);
+  r.unaligned = compute_stats(un);
+  r.aligned_rot_deg = compute_stats(al_rot);
+  r.unaligned_rot_deg = compute_stats(un_rot);
+  return r;
+}
+
+RpeResult evaluate_rpe(const Trajectory2D& estimate, const Trajectory2D& ground_truth, double tolerance,
+                       const RpeOptions& options) {
+  const Association a = associate(estimate, ground_truth, tolerance);
+  RpeResult r;
+  const bool by_time = options.delta_s > 0;
+  r.delta = by_time ? options.delta_s : options.delta_m;
+  r.unit = by_time ? "s" : "m";
+  const std::size_t n = a.estimate.size();
+  // Travelled ground-truth distance up to each associated pose.
+  std::vector<double> dist(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto& p = a.ground_truth[i - 1].pose;
+    const auto& q = a.ground_truth[i].pose;
+    dist[i] = dist[i - 1] + std::hypot(q.x() - p.x(), q.y() - p.y());
+  }
+  std::vector<double> tr, rot;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (j <= i) j = i + 1;
+    if (by_time) {
+      while (j < n && a.estimate[j].t - a.estimate[i].t < options.delta_s) ++j;
+    } else {
+      while (j < n && dist[j] - dist[i] < options.delta_m) ++j;
+    }
+    if (j >= n) break;  // every later i is even shorter of the delta
+    const mrpt::poses::CPose2D d_gt = a.ground_truth[j].pose - a.ground_truth[i].pose;
+    const mrpt::poses::CPose2D d_est = a.estimate[j].pose - a.estimate[i].pose;
+    const mrpt::poses::CPose2D err = d_est - d_gt;  // d_gt^-1 (+) d_est
+    tr.push_back(std::hypot(err.x(), err.y()));
+    rot.push_back(rot_deg_abs(err.phi()));
+  }
+  r.pairs = tr.size();
+  r.trans = compute_stats(tr);
+  r.rot_deg = compute_stats(rot);
+  return r;
+}
+
+// ---------------------------------------------------------------- output
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt("%.9g", v) : std::string("null"); }
+
+std::string quote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          o += buf;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string stats_json(const Stats& s) {
+  return "{\"n\": " + std::to_string(s.n) + ", \"mean\": " + num(s.mean) + ", \"std\": " + num(s.std) +
+         ", \"rmse\": " + num(s.rmse) + ", \"median\": " + num(s.median) + ", \"min\": " + num(s.min) +
+         ", \"max\": " + num(s.max) + "}";
+}
+
+std::string pm(const Stats& s, const char* unit, const char* f = "%.4f") {
+  if (s.n == 0) return "n/a";
+  return fmt(f, s.mean) + " +- " + fmt(f, s.std) + " " + unit + "  (median " + fmt(f, s.median) + ", max " +
+         fmt(f, s.max) + ")";
+}
+
+}  // namespace
+
+std::string format_summary(const Report& r) {
+  std::string o = "slam_eval: estimate " + r.estimate_path + " (" + std::to_string(r.estimate_poses) +
+                  " poses), stamp tolerance " + fmt("%g", r.tolerance) + " s\n";
+  if (r.has_relations) {
+    const auto& x = r.relations;
+    o += "\nRelation metric (Kuemmerle et al. 2009) against " + r.relations_path + "\n";
+    o += "  relations: " + std::to_string(x.total) + " total, " + std::to_string(x.evaluated) + " evaluated, " +
+         std::to_string(x.unmatched) + " unmatched (stamp not in the estimate within tolerance)\n";
+    o += "  translation |eps_t|   : " + pm(x.trans, "m") + "\n";
+    o += "  rotation    |eps_r|   : " + pm(x.rot_deg, "deg") + "\n";
+    o += "  translation eps_t^2   : " + pm(x.trans_sq, "m^2", "%.5f") + "\n";
+    o += "  rotation    eps_r^2   : " + pm(x.rot_sq_deg, "deg^2") + "\n";
+  }
+  if (r.has_ground_truth) {
+    const auto& a = r.ate;
+    o += "\nAbsolute trajectory error against " + r.ground_truth_path + "\n";
+    o += "  poses: " + std::to_string(a.associated) + " associated, " + std::to_string(a.unassociated) +
+         " without ground truth within tolerance\n";
+    auto line = [&](const char* name, const Stats& s, const Stats& rot) {
+      if (s.n == 0) return std::string("  ") + name + ": n/a\n";
+      return std::string("  ") + name + ": rmse " + fmt("%.4f", s.rmse) + " m, mean " + fmt("%.4f", s.mean) +
+             ", median " + fmt("%.4f", s.median) + ", max " + fmt("%.4f", s.max) + " m; heading rmse " +
+             fmt("%.3f", rot.rmse) + " deg\n";
+    };
+    o += "  SE(2) alignment: x " + fmt("%.4f", a.alignment.x()) + " m, y " + fmt("%.4f", a.alignment.y()) +
+         " m, yaw " + fmt("%.4f", a.alignment.phi() * kRadToDeg) + " deg\n";
+    o += line("aligned  ", a.aligned, a.aligned_rot_deg);
+    o += line("unaligned", a.unaligned, a.unaligned_rot_deg);
+    const auto& p = r.rpe;
+    o += "\nRelative pose error, delta " + fmt("%g", p.delta) + " " + p.unit + " (" + std::to_string(p.pairs) +
+         " pairs)\n";
+    if (p.pairs == 0) {
+      o += "  n/a (trajectory shorter than the delta)\n";
+    } else {
+      o += "  translation: rmse " + fmt("%.4f", p.trans.rmse) + " m, mean " + fmt("%.4f", p.trans.mean) +
+           ", max " + fmt("%.4f", p.trans.max) + " m\n";
+      o += "  rotation   : rmse " + fmt("%.4f", p.rot_deg.rmse) + " deg, mean " + fmt("%.4f", p.rot_deg.mean) +
+           ", max " + fmt("%.4f", p.rot_deg.max) + " deg\n";
+    }
+  }
+  return o;
+}
+
+std::string to_json(const Report& r) {
+  std::string o = "{\n";
+  o += "  \"estimate\": " + quote(r.estimate_path) + ",\n";
+  o += "  \"estimate_poses\": " + std::to_string(r.estimate_poses) + ",\n";
+  o += "  \"tolerance_s\": " + num(r.tolerance);
+  if (r.has_relations) {
+    const auto& x = r.relations;
+    o += ",\n  \"relations\": {\n";
+    o += "    \"file\": " + quote(r.relations_path) + ",\n";
+    o += "    \"total\": " + std::to_string(x.total) + ",\n";
+    o += "    \"evaluated\": " + std::to_string(x.evaluated) + ",\n";
+    o += "    \"unmatched\": " + std::to_string(x.unmatched) + ",\n";
+    o += "    \"translation_m\": " + stats_json(x.trans) + ",\n";
+    o += "    \"rotation_deg\": " + stats_json(x.rot_deg) + ",\n";
+    o += "    \"translation_sq_m2\": " + stats_json(x.trans_sq) + ",\n";
+    o += "    \"rotation_sq_deg2\": " + stats_json(x.rot_sq_deg) + "\n";
+    o += "  }";
+  }
+  if (r.has_ground_truth) {
+    const auto& a = r.ate;
+    o += ",\n  \"ate\": {\n";
+    o += "    \"ground_truth\": " + quote(r.ground_truth_path) + ",\n";
+    o += "    \"associated\": " + std::to_string(a.associated) + ",\n";
+    o += "    \"unassociated\": " + std::to_string(a.unassociated) + ",\n";
+    o += "    \"alignment\": {\"x\": " + num(a.alignment.x()) + ", \"y\": " + num(a.alignment.y()) +
+         ", \"yaw_deg\": " + num(a.alignment.phi() * kRadToDeg) + "},\n";
+    o += "    \"aligned_m\": " + stats_json(a.aligned) + ",\n";
+    o += "    \"unaligned_m\": " + stats_json(a.unaligned) + ",\n";
+    o += "    \"aligned_rot_deg\": " + stats_json(a.aligned_rot_deg) + ",\n";
+    o += "    \"unaligned_rot_deg\": " + stats_json(a.unaligned_rot_deg) + "\n";
+    o += "  },\n";
+    const auto& p = r.rpe;
+    o += "  \"rpe\": {\n";
+    o += "    \"delta\": " + num(p.delta) + ",\n";
+    o += "    \"delta_unit\": " + quote(p.unit) + ",\n";
+    o += "    \"pairs\": " + std::to_string(p.pairs) + ",\n";
+    o += "    \"translation_m\": " + stats_json(p.trans) + ",\n";
+    o += "    \"rotation_deg\": " + stats_json(p.rot_deg) + "\n";
+    o += "  }";
+  }
+  o += "\n}\n";
+  return o;
+}
+
+}  // namespace slam::eval
