@@ -6,13 +6,10 @@
 #include <zlib.h>
 
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <map>
 #include <queue>
-#include <set>
 #include <sstream>
 
 #include "slam/eval/trajectory_eval.hpp"
