@@ -4,3 +4,6 @@ target_include_directories(slam_test_support PUBLIC support)
 target_link_libraries(slam_test_support PUBLIC GTest::gtest)
 target_compile_definitions(slam_test_support PRIVATE SLAM_DATA_DIR="${SLAM_DATA_DIR}")
 slam_warnings(slam_test_support)
+
+slam_test(slam_app_cli_test SOURCES slam_app_cli_test.cpp LIBS slam::io)
+add_dependencies(slam_app_cli_test slam_app)

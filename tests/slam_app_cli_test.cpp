@@ -1,0 +1,123 @@
+// End-to-end checks of the slam_app command line: help, options, errors,
+// outputs. They run the real binary.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "slam/io/npz.hpp"
+#include "slam/io/tum.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using slam::io::NpyArray;
+
+namespace {
+
+const std::string app = std::string(SLAM_BINARY_DIR) + "/apps/slam_app/slam_app";
+
+int run_app(const std::string& args, std::string* out) { return slam::test::run(app + " " + args, out); }
+
+// A 4 s encoder + IMU set driving a gentle arc.
+std::string make_dataset(const std::string& dir) {
+  std::vector<std::int16_t> counts;
+  std::vector<double> t, wt, w(3 * 400, 0.0), a(3 * 400, 0.0);
+  const int n = 160;
+  counts.resize(4 * n);
+  for (int i = 0; i < n; ++i) {
+    t.push_back(1000.0 + 0.025 * (i + 1));
+    counts[0 * n + i] = 6;
+    counts[1 * n + i] = 5;
+    counts[2 * n + i] = 6;
+    counts[3 * n + i] = 5;
+  }
+  for (int i = 0; i < 400; ++i) {
+    wt.push_back(1000.0 + 0.01 * i);
+    w[2 * 400 + i] = 0.1;
+    a[2 * 400 + i] = 1.0;
+  }
+  slam::io::write_npz(dir + "/Encoders5.npz",
+                      {{"counts", NpyArray::from_int16(counts, {4, std::size_t(n)})},
+                       {"time_stamps", NpyArray::from_double(t, {t.size()})}},
+                      true);
+  slam::io::write_npz(dir + "/Imu5.npz",
+                      {{"angular_velocity", NpyArray::from_double(w, {3, 400})},
+                       {"linear_acceleration", NpyArray::from_double(a, {3, 400})},
+                       {"time_stamps", NpyArray::from_double(wt, {wt.size()})}},
+                      true);
+  const std::string ini = dir + "/run.ini";
+  slam::test::write_file(ini, "[input]\nformat = ece276a\npath = .\ndataset = 5\nuse_lidar = false\n");
+  return ini;
+}
+
+}  // namespace
+
+TEST(SlamAppCli, HelpListsSectionsAndKeys) {
+  std::string out;
+  ASSERT_EQ(run_app("--help", &out), 0) << out;
+  for (const char* s : {"[input]", "format = ece276a", "path = (required)", "[odometry]", "imu_cutoff_hz = 10"})
+    EXPECT_NE(out.find(s), std::string::npos) << s;
+}
+
+TEST(SlamAppCli, DeadReckoningRunWritesOutputsAtomically) {
+  const auto dir = slam::test::temp_dir("cli");
+  const auto ini = make_dataset(dir);
+  std::string out;
+  ASSERT_EQ(run_app("--ini " + ini + " --out " + dir + "/out --quiet", &out), 0) << out;
+  for (const char* f : {"trajectory.tum", "dead_reckoning.tum", "summary.json", "path.png"})
+    EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  for (const auto& e : fs::directory_iterator(dir + "/out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  const auto tr = slam::io::read_tum(dir + "/out/trajectory.tum");
+  ASSERT_EQ(tr.size(), 161u);  // the start pose plus one per encoder stamp
+  // 5.5 ticks * 0.0022 m per 25 ms = 0.484 m/s for 4 s.
+  double len = 0;
+  for (std::size_t i = 1; i < tr.size(); ++i) len += tr[i].pose.distanceTo(tr[i - 1].pose);
+  EXPECT_NEAR(len, 160 * 5.5 * 0.0022, 1e-3);
+  EXPECT_NEAR(tr.back().pose.yaw(), 0.1 * 4.0, 0.01);
+  std::ifstream js(dir + "/out/summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(js)), {});
+  EXPECT_NE(summary.find("\"encoder_samples\":160"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"peak_rss_mib\""), std::string::npos);
+}
+
+TEST(SlamAppCli, SetOverridesAndRelativePaths) {
+  const auto dir = slam::test::temp_dir("cli");
+  const auto ini = make_dataset(dir);
+  std::string out;
+  // The ini's relative path resolves against the ini's folder, not the working directory.
+  ASSERT_EQ(slam::test::run("cd / && " + app + " --ini " + ini + " --out " + dir + "/o1 --quiet", &out), 0) << out;
+  // --set wins over the ini; a --set path resolves against the working directory.
+  ASSERT_NE(slam::test::run("cd / && " + app + " --ini " + ini + " --set input.path=nowhere --out " + dir + "/o2", &out),
+            0);
+  EXPECT_NE(out.find("/nowhere"), std::string::npos) << out;
+  ASSERT_EQ(run_app("--ini " + ini + " --set input.use_imu=false --out " + dir + "/o3 --quiet", &out), 0) << out;
+  // Without the IMU, the yaw comes from the wheels: 1 tick difference per 25 ms over 0.476 m.
+  const auto tr = slam::io::read_tum(dir + "/o3/trajectory.tum");
+  EXPECT_NEAR(tr.back().pose.yaw(), 160 * 0.0022 / 0.476, 0.01);
+}
+
+TEST(SlamAppCli, BadInputsFailWithMessages) {
+  const auto dir = slam::test::temp_dir("cli");
+  const auto ini = make_dataset(dir);
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"", "--ini FILE is required"},
+      {"--ini " + dir + "/missing.ini", "missing.ini: ini file not found"},
+      {"--ini " + ini + " --set input.bogus=1", "[input] bogus: unknown key"},
+      {"--ini " + ini + " --set input.dataset=6", "Encoders6.npz: file not found"},
+      {"--ini " + ini + " --set input.dataset=x", "[input] dataset: expected a number"},
+      {"--ini " + ini + " --set nodot", "--set expects SECTION.KEY=VALUE"},
+      {"--ini " + ini + " --frobnicate", "unknown argument '--frobnicate'"},
+      {"--ini " + ini + " --set input.use_lidar=true", "Hokuyo5.npz: file not found"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    EXPECT_NE(run_app(c.args + " --out " + dir + "/bad", &out), 0) << c.args;
+    EXPECT_NE(out.find(c.expect), std::string::npos) << c.args << "\n" << out;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/bad/trajectory.tum"));
+}
