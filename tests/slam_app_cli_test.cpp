@@ -121,3 +121,12 @@ TEST(SlamAppCli, BadInputsFailWithMessages) {
   }
   EXPECT_FALSE(fs::exists(dir + "/bad/trajectory.tum"));
 }
+
+TEST(SlamAppCli, ReferenceIniIsCurrent) {
+  std::string out;
+  ASSERT_EQ(slam::test::run(app + " --help-ini 2>/dev/null", &out), 0);
+  std::ifstream f(std::string(SLAM_SOURCE_DIR) + "/config/reference.ini");
+  const std::string ref((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_EQ(ref, out) << "config/reference.ini is stale: regenerate it with "
+                         "`build/apps/slam_app/slam_app --help-ini > config/reference.ini`";
+}

@@ -23,7 +23,8 @@ void usage(std::ostream& out) {
          "  --set S.K=V         override any ini key (repeatable); relative paths resolve\n"
          "                      against the working directory\n"
          "  --quiet             no progress or summary on stderr\n"
-         "  --help              this text and every ini key with its default\n";
+         "  --help              this text and every ini key with its default\n"
+         "  --help-ini          every key as a commented ini file (config/reference.ini)\n";
 }
 
 void on_sigint(int) { slam::app::g_stop_requested = true; }
@@ -43,6 +44,10 @@ int run(int argc, char** argv) {
       std::cout << "\nIni sections and keys (default after '='):\n";
       slam::app::AppConfig defaults;
       defaults.table().print_help(std::cout);
+      return 0;
+    } else if (a == "--help-ini") {
+      slam::app::AppConfig defaults;
+      defaults.table().print_ini(std::cout);
       return 0;
     } else if (a == "--ini") {
       ini_path = next();

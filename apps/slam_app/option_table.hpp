@@ -42,6 +42,8 @@ class OptionTable {
             const std::vector<std::string>& cwd_keys) const;
 
   void print_help(std::ostream& out) const;
+  /// Every key as a commented ini file with its default (config/reference.ini).
+  void print_ini(std::ostream& out) const;
   const std::vector<Entry>& entries() const { return entries_; }
 
  private:
