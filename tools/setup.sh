@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libmrpt-poses-dev libmrpt-maps-dev libmrpt-obs-dev libmrpt-bayes-dev
   libmrpt-config-dev libmrpt-slam-dev libmrpt-io-dev libmrpt-system-dev
+  libmrpt-graphslam-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libgtest-dev libzip-dev zlib1g-dev
 )
