@@ -10,6 +10,8 @@ add_library(slam_io
   src/images.cpp
   src/tum.cpp
   src/map_image.cpp
+  src/carmen.cpp
+  src/rawlog.cpp
 )
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
@@ -21,3 +23,5 @@ slam_warnings(slam_io)
 slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
 slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
+slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)

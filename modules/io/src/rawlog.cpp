@@ -1,0 +1,261 @@
+#include "slam/io/rawlog.hpp"
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <zlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "slam/io/atomic_file.hpp"
+#include "slam/io/error.hpp"
+
+namespace slam::io {
+namespace {
+
+using mrpt::obs::CActionCollection;
+using mrpt::obs::CActionRobotMovement2D;
+using mrpt::obs::CObservation;
+using mrpt::obs::CObservation2DRangeScan;
+using mrpt::obs::CObservationIMU;
+using mrpt::obs::CObservationOdometry;
+using mrpt::obs::CSensoryFrame;
+using mrpt::poses::CPose2D;
+
+// MRPT exceptions carry a banner, location and backtrace: keep the message.
+std::string mrpt_message(const std::exception& e) {
+  std::string what = e.what();
+  const auto m = what.find("Message:");
+  if (m != std::string::npos) what = what.substr(m + 8);
+  const auto first = what.find_first_not_of(" \t\n");
+  what = first == std::string::npos ? "" : what.substr(first);
+  what = what.substr(0, what.find('\n'));
+  if (what.size() > 200) what = what.substr(0, 200) + "...";
+  for (char& c : what)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  return what;
+}
+
+// MRPT's gzip stream reads a truncated file as a clean end, so check that the
+// gzip container (if it is one) is complete: zlib reports a cut or a bad CRC.
+void check_gzip_complete(const std::string& path) {
+  {
+    std::ifstream f(path, std::ios::binary);
+    unsigned char magic[2] = {0, 0};
+    f.read(reinterpret_cast<char*>(magic), 2);
+    if (!f || magic[0] != 0x1f || magic[1] != 0x8b) return;
+  }
+  struct Closer {
+    void operator()(gzFile_s* g) const { gzclose(g); }
+  };
+  std::unique_ptr<gzFile_s, Closer> g(gzopen(path.c_str(), "rb"));
+  if (!g) fail(path, "cannot open the rawlog");
+  std::vector<char> buf(1 << 20);
+  for (;;) {
+    const int got = gzread(g.get(), buf.data(), static_cast<unsigned>(buf.size()));
+    int err = Z_OK;
+    const char* msg = gzerror(g.get(), &err);
+    if (got < 0 || err != Z_OK) fail(path, std::string("truncated or corrupt gzip data (zlib: ") + msg + ")");
+    if (got == 0) return;
+  }
+}
+
+class Reader {
+ public:
+  Reader(std::string path, const RawlogOptions& o)
+      : path_(std::move(path)), file_(std::filesystem::path(path_).filename().string()), o_(o) {
+    log_.source = path_;
+  }
+
+  void object(const mrpt::serialization::CSerializable::Ptr& obj) {
+    if (auto acts = std::dynamic_pointer_cast<CActionCollection>(obj)) {
+      action(*acts);
+    } else if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj)) {
+      frame(*sf);
+    } else if (auto o = std::dynamic_pointer_cast<CObservation>(obj)) {
+      observation(o, nullptr);
+    } else {
+      ++skipped_[obj ? obj->GetRuntimeClass()->className : "nullptr"];
+    }
+  }
+
+  SensorLog finish() {
+    if (log_.scans.empty()) fail(path_, "no 2-D laser scans (CObservation2DRangeScan) in the rawlog");
+    // A pure observation-only log leaves scan_odometry empty; a pure
+    // action-observation one has one pose per scan.
+    if (standalone_scans_ && !log_.scan_odometry.empty()) {
+      log_.scan_odometry.clear();
+      warn(std::to_string(standalone_scans_) +
+           " scans outside sensory frames (mixed rawlog forms): no odometry per scan kept");
+    }
+    std::size_t back = 0;
+    double max_back = 0;
+    for (std::size_t i = 1; i < log_.scans.size(); ++i) {
+      const double d = to_seconds(log_.scans[i - 1]->timestamp) - to_seconds(log_.scans[i]->timestamp);
+      if (d > 0) {
+        ++back;
+        max_back = std::max(max_back, d);
+      }
+    }
+    if (back) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.3g", max_back);
+      warn("scan time stamps run backwards " + std::to_string(back) + " times (max " + buf + " s); kept file order");
+    }
+    if (!skipped_.empty()) {
+      std::string list;
+      std::size_t total = 0;
+      for (const auto& [type, count] : skipped_) {
+        total += count;
+        list += (list.empty() ? "" : ", ") + type + " x" + std::to_string(count);
+      }
+      warn("skipped " + std::to_string(total) + " objects of unused types (" + list + ")");
+    }
+    return std::move(log_);
+  }
+
+ private:
+  void warn(const std::string& w) { log_.warnings.push_back(file_ + ": " + w); }
+
+  void action(CActionCollection& acts) {
+    bool moved = false;
+    for (std::size_t i = 0; i < acts.size(); ++i) {
+      const auto a = acts.get(i);
+      auto move = std::dynamic_pointer_cast<CActionRobotMovement2D>(a);
+      if (!move) {
+        ++skipped_[a ? a->GetRuntimeClass()->className : "nullptr"];
+        continue;
+      }
+      if (moved) continue;  // several estimates of one motion: use the first
+      moved = true;
+      CPose2D increment;
+      if (move->estimationMethod == CActionRobotMovement2D::emOdometry)
+        increment = move->rawOdometryIncrementReading;
+      else if (move->poseChange)
+        move->poseChange->getMean(increment);
+      pose_ = pose_ + increment;
+    }
+  }
+
+  void frame(const CSensoryFrame& sf) {
+    // An odometry observation in the frame states the absolute pose exactly.
+    const CPose2D* exact = nullptr;
+    for (const auto& o : sf) {
+      if (auto odo = std::dynamic_pointer_cast<CObservationOdometry>(o)) exact = &odo->odometry;
+    }
+    if (exact) pose_ = *exact;
+    for (const auto& o : sf) observation(o, &pose_);
+  }
+
+  void observation(const CObservation::Ptr& o, const CPose2D* pose) {
+    if (auto scan = std::dynamic_pointer_cast<CObservation2DRangeScan>(o)) {
+      if (!o_.scan_label.empty() && scan->sensorLabel != o_.scan_label) {
+        ++skipped_["CObservation2DRangeScan '" + scan->sensorLabel + "'"];
+        return;
+      }
+      log_.scans.push_back(scan);
+      if (pose) log_.scan_odometry.push_back(*pose);
+      else ++standalone_scans_;
+    } else if (auto odo = std::dynamic_pointer_cast<CObservationOdometry>(o)) {
+      log_.odometry.push_back(odo);
+    } else if (auto imu = std::dynamic_pointer_cast<CObservationIMU>(o)) {
+      log_.imu.push_back(imu);
+    } else {
+      ++skipped_[o ? o->GetRuntimeClass()->className : "nullptr"];
+    }
+  }
+
+  std::string path_, file_;
+  const RawlogOptions& o_;
+  SensorLog log_;
+  CPose2D pose_;
+  std::size_t standalone_scans_ = 0;
+  std::map<std::string, std::size_t> skipped_;
+};
+
+}  // namespace
+
+SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail(path, "file not found");
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a rawlog");
+  mrpt::io::CFileGZInputStream in;
+  if (!in.open(path)) fail(path, "cannot open the rawlog");
+  auto archive = mrpt::serialization::archiveFrom(in);
+  Reader reader(path, options);
+  std::size_t index = 0;
+  // One object at a time, so large files stream.
+  for (;; ++index) {
+    mrpt::serialization::CSerializable::Ptr obj;
+    // MRPT signals the end by CExceptionEOF: a clean end if no byte of the
+    // next object was read, else the file stops inside an object.
+    const auto start = in.getPosition();
+    try {
+      obj = archive.ReadObject();
+    } catch (const mrpt::serialization::CExceptionEOF&) {
+      if (in.getPosition() == start && in.checkEOF()) break;
+      fail(path, "truncated rawlog: object #" + std::to_string(index) + " ends early");
+    } catch (const std::exception& e) {
+      fail(path, "corrupt or truncated rawlog at object #" + std::to_string(index) + " (" + mrpt_message(e) + ")");
+    }
+    reader.object(obj);
+  }
+  check_gzip_complete(path);
+  return reader.finish();
+}
+
+void write_rawlog(const SensorLog& log, const std::string& path, const std::vector<CPose2D>& odometry_at_scans,
+                  const RawlogWriteOptions& options) {
+  if (odometry_at_scans.size() != log.scans.size())
+    throw std::invalid_argument("write_rawlog: " + std::to_string(odometry_at_scans.size()) +
+                                " odometry poses for " + std::to_string(log.scans.size()) + " scans");
+  AtomicFile file(path);
+  try {
+    // Level 0 writes a plain file (MRPT's gzip stream would still wrap it).
+    std::unique_ptr<mrpt::io::CStream> out;
+    if (options.gzip_level > 0) {
+      auto gz = std::make_unique<mrpt::io::CFileGZOutputStream>();
+      if (!gz->open(file.temp_path(), options.gzip_level)) fail(path, "cannot write output");
+      out = std::move(gz);
+    } else {
+      auto plain = std::make_unique<mrpt::io::CFileOutputStream>();
+      if (!plain->open(file.temp_path())) fail(path, "cannot write output");
+      out = std::move(plain);
+    }
+    auto archive = mrpt::serialization::archiveFrom(*out);
+    for (std::size_t i = 0; i < log.scans.size(); ++i) {
+      const auto& scan = log.scans[i];
+      const CPose2D increment = i == 0 ? CPose2D() : odometry_at_scans[i] - odometry_at_scans[i - 1];
+      CActionRobotMovement2D move;
+      move.computeFromOdometry(increment, options.motion_model);
+      move.timestamp = scan->timestamp;
+      CActionCollection acts;
+      acts.insert(move);
+      CSensoryFrame sf;
+      sf.insert(scan);
+      if (options.odometry_observations) {
+        auto odo = CObservationOdometry::Create();
+        odo->sensorLabel = "ODOMETRY";
+        odo->timestamp = scan->timestamp;
+        odo->odometry = odometry_at_scans[i];
+        sf.insert(odo);
+      }
+      archive << acts << sf;
+    }
+    out.reset();  // closes (and flushes) the file
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(path, "cannot write the rawlog (" + mrpt_message(e) + ")");
+  }
+  file.commit();
+}
+
+}  // namespace slam::io
