@@ -1,2 +1,3 @@
 # tools
 add_subdirectory(slam_eval)
+add_subdirectory(log2rawlog)
