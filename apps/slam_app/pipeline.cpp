@@ -8,7 +8,9 @@
 
 #include "json.hpp"
 #include "slam/io/atomic_file.hpp"
+#include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
+#include "slam/io/rawlog.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
@@ -43,7 +45,33 @@ io::SensorLog load_log(const AppConfig& c) {
     o.lidar_z = c.robot.lidar_z;
     return io::load_ece276a(o);
   }
-  throw std::runtime_error("input format '" + c.input.format + "' is not supported by this build");
+  if (c.input.format == "carmen") {
+    io::CarmenOptions o;
+    o.path = c.input.path;
+    o.fov_deg = c.carmen.fov_deg;
+    o.laser_x = c.robot.lidar_x;
+    o.laser_y = c.robot.lidar_y;
+    o.laser_yaw = c.robot.lidar_yaw;
+    return io::load_carmen(o);
+  }
+  return io::load_rawlog(c.input.path);
+}
+
+// The odometry pose at each scan: from the platform's ODOM reports
+// interpolated at the scan stamp (they can lead the pose stored with the
+// scan, as in the derived FR079 and ACES logs), or the pose stored with it.
+std::vector<odometry::TimedPose> odometry_at_scans(const io::SensorLog& log, bool prefer_reports) {
+  const auto reports = odometry::from_odometry_observations(log);
+  std::vector<odometry::TimedPose> out;
+  out.reserve(log.scans.size());
+  const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
+  if (!use_reports && log.scan_odometry.empty())
+    io::fail(log.source, "no odometry: the log has neither odometry reports nor poses with its scans");
+  for (std::size_t i = 0; i < log.scans.size(); ++i) {
+    const double t = io::to_seconds(log.scans[i]->timestamp);
+    out.push_back({t, use_reports ? odometry::interpolate(reports, t) : log.scan_odometry[i]});
+  }
+  return out;
 }
 
 // Drops everything stamped later than max_seconds after the first sample.
@@ -99,28 +127,31 @@ void Pipeline::run() {
   stages.field("load_s", seconds_since(t0));
   for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
 
-  // Odometry: one pose per encoder stamp.
+  // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
+  // without lidar; dead_reckoning holds the odometry pose at each of those stamps.
   t0 = Clock::now();
   std::size_t imu_fallback = 0;
-  odometry::OdometryOptions oo = c.odometry;
-  oo.use_imu = c.input.use_imu && !log.imu.empty();
-  const auto steps = odometry::motion_steps(log, oo, &imu_fallback);
-  const auto odom = odometry::dead_reckoning(steps);
-  if (odom.empty()) io::fail(log.source, "no odometry samples to process");
-  stages.field("odometry_s", seconds_since(t0));
-
-  // Poses are reported at every lidar stamp, or every encoder stamp without lidar.
-  // dead_reckoning holds the odometry pose at each of those stamps.
+  double path_length = 0;
   std::vector<odometry::TimedPose> dead_reckoning;
-  if (!log.scans.empty()) {
-    dead_reckoning.reserve(log.scans.size());
+  if (c.input.format == "ece276a") {
+    odometry::OdometryOptions oo = c.odometry;
+    oo.use_imu = c.input.use_imu && !log.imu.empty();
+    const auto steps = odometry::motion_steps(log, oo, &imu_fallback);
+    const auto odom = odometry::dead_reckoning(steps);
+    if (odom.empty()) io::fail(log.source, "no encoder samples to process");
+    path_length = odometry::path_length(steps);
+    if (log.scans.empty()) dead_reckoning = odom;
     for (const auto& s : log.scans) {
       const double t = io::to_seconds(s->timestamp);
       dead_reckoning.push_back({t, odometry::interpolate(odom, t)});
     }
   } else {
-    dead_reckoning = odom;
+    if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
+    dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom");
+    for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
+      path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }
+  stages.field("odometry_s", seconds_since(t0));
   std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
 
   // Outputs.
@@ -158,7 +189,7 @@ void Pipeline::run() {
       .field("imu_fallback_steps", double(imu_fallback));
   j.end_object();
   j.field("interrupted", g_stop_requested.load());
-  j.field("path_length_m", odometry::path_length(steps));
+  j.field("path_length_m", path_length);
   j.key("final_pose").begin_array().value(end.x()).value(end.y()).value(end.phi()).end_array();
   j.key("warnings").begin_array();
   for (const auto& w : log.warnings) j.value(w);
@@ -170,7 +201,7 @@ void Pipeline::run() {
   io::write_text_file(dir + "summary.json", j.str() + "\n");
   if (!c.quiet) {
     std::cerr << "wrote " << estimate.size() << " poses to " << dir << "trajectory.tum; final pose " << end
-              << "; path " << odometry::path_length(steps) << " m\n";
+              << "; path " << path_length << " m\n";
   }
 }
 
