@@ -130,3 +130,32 @@ TEST(SlamAppCli, ReferenceIniIsCurrent) {
   EXPECT_EQ(ref, out) << "config/reference.ini is stale: regenerate it with "
                          "`build/apps/slam_app/slam_app --help-ini > config/reference.ini`";
 }
+
+TEST(SlamAppCli, CarmenLogUsesOdomLinesAtScanStamps) {
+  const auto dir = slam::test::temp_dir("cli");
+  // Two ODOM reports 1 s apart and a scan half-way: its odometry is interpolated,
+  // not the (lagging) pose stored in the FLASER line.
+  std::string ranges;
+  for (int i = 0; i < 5; ++i) ranges += " 2.0";
+  slam::test::write_file(dir + "/tiny.log",
+                         "ODOM 0 0 0 0 0 0 10.0 host 10.0\n"
+                         "FLASER 5" + ranges + " 0 0 0 0 0 0 10.0 host 10.0\n"
+                         "ODOM 1 0 0 0 0 0 11.0 host 11.0\n"
+                         "FLASER 5" + ranges + " 0 0 0 0 0 0 10.5 host 10.5\n");
+  std::string out;
+  const std::string ini = std::string(SLAM_SOURCE_DIR) + "/config/carmen.ini";
+  ASSERT_EQ(run_app("--ini " + ini + " --set input.path=" + dir + "/tiny.log --out " + dir + "/o --quiet", &out), 0)
+      << out;
+  const auto tr = slam::io::read_tum(dir + "/o/dead_reckoning.tum");
+  ASSERT_EQ(tr.size(), 2u);
+  EXPECT_NEAR(tr[1].pose.x(), 0.5, 1e-9);
+  ASSERT_EQ(run_app("--ini " + ini + " --set input.path=" + dir + "/tiny.log --set carmen.odometry=laser --out " + dir +
+                        "/l --quiet",
+                    &out),
+            0)
+      << out;
+  EXPECT_NEAR(slam::io::read_tum(dir + "/l/dead_reckoning.tum")[1].pose.x(), 0.0, 1e-9);
+  slam::test::write_file(dir + "/bad.log", "FLASER 5 1 2 3\n");
+  EXPECT_NE(run_app("--ini " + ini + " --set input.path=" + dir + "/bad.log --out " + dir + "/b", &out), 0);
+  EXPECT_NE(out.find("bad.log: line 1"), std::string::npos) << out;
+}
