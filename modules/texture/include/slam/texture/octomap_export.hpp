@@ -1,0 +1,43 @@
+#pragma once
+#include <mrpt/math/TPoint3D.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "slam/texture/rgbd_cloud.hpp"
+
+namespace slam::texture {
+
+struct OctomapOptions {
+  double resolution = 0.05;  ///< m, leaf size of both trees
+  double max_range = 5.0;    ///< m; camera rays are cut here (their end is then free space, not occupied)
+  double lidar_max_range = 10.0;  ///< m; the same for lidar rays
+};
+
+/// Two octrees built from world-frame measurements: `map.bt` (occupancy, from
+/// camera rays and lidar rays) and `map_color.ot` (occupancy from camera rays,
+/// with the colours of the points in each occupied leaf averaged).
+class OctomapBuilder {
+ public:
+  explicit OctomapBuilder(const OctomapOptions& options);
+  ~OctomapBuilder();
+  OctomapBuilder(const OctomapBuilder&) = delete;
+  OctomapBuilder& operator=(const OctomapBuilder&) = delete;
+
+  /// Camera points as rays from the camera origin, into both trees.
+  void insert_camera(const std::vector<ColorPoint>& world, const mrpt::math::TPoint3D& origin);
+  /// Lidar endpoints as rays from the lidar, into the occupancy tree.
+  void insert_lidar(const std::vector<mrpt::math::TPoint3D>& world, const mrpt::math::TPoint3D& origin);
+  std::size_t occupancy_leaves() const;
+  /// Writes both trees (temporary file, then rename).
+  void write(const std::string& bt_path, const std::string& color_ot_path);
+
+ private:
+  struct Trees;
+  OctomapOptions options_;
+  std::unique_ptr<Trees> trees_;
+};
+
+}  // namespace slam::texture

@@ -1,0 +1,42 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "slam/io/images.hpp"
+#include "slam/texture/kinect_model.hpp"
+
+namespace slam::texture {
+
+/// A coloured 3-D point; plain so public headers need no PCL.
+struct ColorPoint {
+  float x = 0, y = 0, z = 0;
+  std::uint8_t r = 0, g = 0, b = 0;
+  float depth = 0;  ///< distance along the optical axis it was seen at, m
+};
+
+struct CloudOptions {
+  int stride = 2;           ///< use every stride-th pixel in both directions (bounds the work)
+  double min_depth = 0.4;   ///< m; nearer readings are dropped
+  double max_depth = 5.0;   ///< m; farther readings (noisy, coarse) are dropped
+};
+
+/// Why pixels were dropped, for the run summary.
+struct CloudStats {
+  std::size_t pixels = 0;             ///< pixels looked at (after the stride)
+  std::size_t invalid_disparity = 0;  ///< dd <= 0 or non-finite depth
+  std::size_t out_of_range = 0;       ///< depth outside [min_depth, max_depth]
+  std::size_t outside_rgb = 0;        ///< registered RGB pixel outside the colour image
+  std::size_t points = 0;
+  void add(const CloudStats& o);
+};
+
+/// Back-projects one disparity image with its registered colours into the
+/// robot body frame (x forward, y left, z up; origin on the floor), using
+/// the published depth and registration formulas of `kinect`.
+/// `disparity` must be kinect.width x kinect.height.
+std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
+                                   const KinectModel& kinect, const CloudOptions& options,
+                                   CloudStats* stats = nullptr);
+
+}  // namespace slam::texture

@@ -1,0 +1,80 @@
+#pragma once
+#include <mrpt/obs/CObservation2DRangeScan.h>
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "slam/io/map_image.hpp"
+#include "slam/io/tum.hpp"
+#include "slam/texture/cloud_export.hpp"
+#include "slam/texture/floor_filter.hpp"
+#include "slam/texture/frame_jobs.hpp"
+#include "slam/texture/kinect_model.hpp"
+#include "slam/texture/octomap_export.hpp"
+#include "slam/texture/rgbd_cloud.hpp"
+#include "slam/texture/texture_map.hpp"
+
+namespace slam::texture {
+
+struct TextureOptions {
+  KinectModel kinect;
+  CloudOptions cloud;
+  FloorOptions floor;
+  /// Samples weigh 1/depth^2: near views are sharper and their registration
+  /// and pose errors move them less. false: plain running mean.
+  bool weight_by_distance = true;
+  int threads = 2;  ///< worker threads over frames (results merged in frame order)
+  /// Also gather floor.pcd / cloud.pcd / map.bt / map_color.ot. Off costs nothing.
+  bool export_3d = false;
+  double voxel_leaf = 0.02;  ///< m, VoxelGrid leaf of the exported clouds
+  OctomapOptions octomap;
+  int lidar_scan_step = 5;  ///< every n-th lidar scan goes into map.bt (ray casting is costly)
+};
+
+struct TextureStats {
+  std::size_t frames = 0;               ///< frames textured
+  std::size_t frames_without_floor = 0;
+  std::size_t floor_points = 0;         ///< floor samples painted into the map
+  CloudStats cloud;
+  std::size_t lidar_scans = 0;          ///< scans inserted into map.bt
+  double frames_seconds = 0;            ///< wall time of add_frames, including the 3-D share
+  double export_3d_seconds = 0;         ///< of which the 3-D gathering (clouds, octrees) on the merging thread
+};
+
+/// Textures the floor from RGB-D frames: per frame (in parallel) load the
+/// images, back-project, pick the floor, move it to the world; then merge
+/// frame by frame in order into the texture map (and the 3-D exports), so
+/// the result does not depend on the thread count.
+class TextureBuilder {
+ public:
+  TextureBuilder(const io::GeoRef& geo, const TextureOptions& options);
+  ~TextureBuilder();
+
+  /// Throws io::InputError naming the image for unreadable or mis-sized images.
+  /// `progress(done)` runs on the calling thread; a set `stop` ends early.
+  void add_frames(const std::vector<FrameJob>& jobs, const std::function<void(std::size_t)>& progress = {},
+                  const std::atomic<bool>* stop = nullptr);
+  /// Lidar endpoints at each scan's own pose (trajectory + scan sensorPose) into map.bt.
+  void add_lidar(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
+                 const std::vector<io::TumPose>& trajectory);
+
+  const TextureMap& map() const { return map_; }
+  const TextureStats& stats() const { return stats_; }
+  /// floor.pcd, cloud.pcd, map.bt, map_color.ot into `dir` (export_3d only).
+  void write_3d(const std::string& dir);
+  double write_3d_seconds() const { return write_3d_seconds_; }
+
+ private:
+  struct Scene3d;
+  TextureOptions options_;
+  TextureMap map_;
+  TextureStats stats_;
+  std::unique_ptr<Scene3d> scene_;
+  double write_3d_seconds_ = 0;
+};
+
+}  // namespace slam::texture

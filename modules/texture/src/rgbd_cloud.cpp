@@ -1,0 +1,70 @@
+#include "slam/texture/rgbd_cloud.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace slam::texture {
+
+void CloudStats::add(const CloudStats& o) {
+  pixels += o.pixels;
+  invalid_disparity += o.invalid_disparity;
+  out_of_range += o.out_of_range;
+  outside_rgb += o.outside_rgb;
+  points += o.points;
+}
+
+std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
+                                   const KinectModel& k, const CloudOptions& o, CloudStats* stats) {
+  if (disparity.width != k.width || disparity.height != k.height)
+    throw std::invalid_argument("disparity image is " + std::to_string(disparity.width) + "x" +
+                                std::to_string(disparity.height) + ", the Kinect model expects " +
+                                std::to_string(k.width) + "x" + std::to_string(k.height));
+  const int stride = std::max(1, o.stride);
+  // The body <- optical rotation and translation, applied by hand in the loop (hot path).
+  const auto pose = k.optical_in_body();
+  const auto& rot = pose.getRotationMatrix();
+  const double tx = pose.x(), ty = pose.y(), tz = pose.z();
+
+  CloudStats s;
+  std::vector<ColorPoint> out;
+  out.reserve(static_cast<std::size_t>(k.width / stride + 1) * (k.height / stride + 1));
+  for (int j = 0; j < k.height; j += stride) {
+    const double row_rgb = KinectModel::rgb_row(j);
+    const long jr = std::lround(row_rgb);
+    for (int i = 0; i < k.width; i += stride) {
+      ++s.pixels;
+      const double dd = KinectModel::dd_of_disparity(disparity.at(i, j));
+      const double depth = 1.03 / dd;
+      if (!(dd > 0) || !std::isfinite(depth)) {
+        ++s.invalid_disparity;
+        continue;
+      }
+      if (depth < o.min_depth || depth > o.max_depth) {
+        ++s.out_of_range;
+        continue;
+      }
+      const long ir = std::lround(KinectModel::rgb_col(i, dd));
+      if (ir < 0 || jr < 0 || ir >= rgb.width || jr >= rgb.height) {
+        ++s.outside_rgb;
+        continue;
+      }
+      const auto q = k.back_project(i, j, depth);
+      ColorPoint p;
+      p.x = static_cast<float>(rot(0, 0) * q.x + rot(0, 1) * q.y + rot(0, 2) * q.z + tx);
+      p.y = static_cast<float>(rot(1, 0) * q.x + rot(1, 1) * q.y + rot(1, 2) * q.z + ty);
+      p.z = static_cast<float>(rot(2, 0) * q.x + rot(2, 1) * q.y + rot(2, 2) * q.z + tz);
+      const std::uint8_t* c = rgb.at(static_cast<int>(ir), static_cast<int>(jr));
+      p.r = c[0];
+      p.g = c[1];
+      p.b = c[2];
+      p.depth = static_cast<float>(depth);
+      out.push_back(p);
+    }
+  }
+  s.points = out.size();
+  if (stats) stats->add(s);
+  return out;
+}
+
+}  // namespace slam::texture

@@ -1,0 +1,217 @@
+#include "slam/texture/texture_builder.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "slam/io/error.hpp"
+#include "slam/io/images.hpp"
+
+namespace slam::texture {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Sample {
+  long cell;
+  std::uint8_t r, g, b;
+  float weight;
+};
+
+struct FrameResult {
+  std::vector<Sample> samples;
+  CloudStats cloud;
+  bool floor_found = false;
+  std::vector<ColorPoint> floor_world, cloud_world, octomap_world;  // export_3d only
+  mrpt::math::TPoint3D camera;
+};
+
+std::vector<ColorPoint> to_world(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& pose) {
+  std::vector<ColorPoint> out = body;
+  for (auto& p : out) {
+    const auto w = pose.composePoint(mrpt::math::TPoint3D(p.x, p.y, p.z));
+    p.x = static_cast<float>(w.x);
+    p.y = static_cast<float>(w.y);
+    p.z = static_cast<float>(w.z);
+  }
+  return out;
+}
+
+FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map) {
+  const auto disparity = io::read_depth_png(job.disparity_path);
+  if (disparity.width != o.kinect.width || disparity.height != o.kinect.height)
+    io::fail(job.disparity_path, "disparity image is " + std::to_string(disparity.width) + "x" +
+                                     std::to_string(disparity.height) + ", expected " +
+                                     std::to_string(o.kinect.width) + "x" + std::to_string(o.kinect.height));
+  const auto rgb = io::read_color_png(job.rgb_path);
+  FrameResult r;
+  const auto body = body_cloud(disparity, rgb, o.kinect, o.cloud, &r.cloud);
+  const auto floor = to_world(select_floor(body, job.body_in_world, o.floor), job.body_in_world);
+  r.floor_found = !floor.empty();
+  r.samples.reserve(floor.size());
+  for (const auto& p : floor) {
+    const long cell = map.cell_of(p.x, p.y);
+    if (cell < 0) continue;
+    const float w = o.weight_by_distance ? 1.0f / std::max(0.25f, p.depth * p.depth) : 1.0f;
+    r.samples.push_back({cell, p.r, p.g, p.b, w});
+  }
+  if (o.export_3d) {
+    r.floor_world = voxel_downsample(floor, o.voxel_leaf);
+    r.cloud_world = voxel_downsample(to_world(body, job.body_in_world), o.voxel_leaf);
+    r.octomap_world = voxel_downsample(r.cloud_world, o.octomap.resolution);
+    const auto cam = (job.body_in_world + o.kinect.optical_in_body());
+    r.camera = {cam.x(), cam.y(), cam.z()};
+  }
+  return r;
+}
+
+/// Runs produce(i) for i in [0, n) on `threads` workers and consume(i, result)
+/// on the calling thread strictly in index order; workers stay at most a
+/// small window ahead, so memory stays bounded. The first exception stops
+/// everything and is rethrown here.
+template <typename Result, typename Produce, typename Consume>
+void ordered_parallel(std::size_t n, int threads, const std::atomic<bool>* stop, Produce produce, Consume consume) {
+  auto stopped = [&] { return stop && stop->load(); };
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n && !stopped(); ++i) {
+      Result r = produce(i);
+      consume(i, r);
+    }
+    return;
+  }
+  const std::size_t window = 4 * static_cast<std::size_t>(threads);
+  std::vector<std::optional<Result>> slots(window);
+  std::mutex m;
+  std::condition_variable cv;
+  std::size_t next = 0, consumed = 0;
+  bool abort = false;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (;;) {
+      std::size_t i;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        cv.wait(lock, [&] { return abort || next >= n || next < consumed + window; });
+        if (abort || next >= n) return;
+        i = next++;
+      }
+      try {
+        Result r = produce(i);
+        std::lock_guard<std::mutex> lock(m);
+        slots[i % window] = std::move(r);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        abort = true;
+      }
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    for (std::size_t i = 0; i < n; ++i) {
+      Result r;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        cv.wait(lock, [&] { return abort || slots[i % window].has_value(); });
+        if (abort || stopped()) break;
+        r = std::move(*slots[i % window]);
+        slots[i % window].reset();
+        consumed = i + 1;
+      }
+      cv.notify_all();
+      consume(i, r);
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(m);
+    if (!error) error = std::current_exception();
+  }
+  {
+    std::lock_guard<std::mutex> lock(m);
+    abort = true;
+  }
+  cv.notify_all();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+struct TextureBuilder::Scene3d {
+  explicit Scene3d(const TextureOptions& o) : floor(o.voxel_leaf), cloud(o.voxel_leaf), octomap(o.octomap) {}
+  VoxelCloud floor, cloud;
+  OctomapBuilder octomap;
+};
+
+TextureBuilder::TextureBuilder(const io::GeoRef& geo, const TextureOptions& options)
+    : options_(options), map_(geo) {
+  if (options_.floor.method != "ransac" && options_.floor.method != "height")
+    throw std::invalid_argument("floor method must be ransac or height, not " + options_.floor.method);
+  if (options_.export_3d) scene_ = std::make_unique<Scene3d>(options_);
+}
+
+TextureBuilder::~TextureBuilder() = default;
+
+void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::function<void(std::size_t)>& progress,
+                                const std::atomic<bool>* stop) {
+  const auto t0 = Clock::now();
+  std::size_t done = 0;
+  ordered_parallel<FrameResult>(
+      jobs.size(), options_.threads, stop, [&](std::size_t i) { return process_frame(jobs[i], options_, map_); },
+      [&](std::size_t, FrameResult& r) {
+        for (const auto& s : r.samples) map_.add(s.cell, s.r, s.g, s.b, s.weight);
+        ++stats_.frames;
+        stats_.frames_without_floor += !r.floor_found;
+        stats_.floor_points += r.samples.size();
+        stats_.cloud.add(r.cloud);
+        if (scene_) {
+          const auto t3 = Clock::now();
+          scene_->floor.add(r.floor_world);
+          scene_->cloud.add(r.cloud_world);
+          scene_->octomap.insert_camera(r.octomap_world, r.camera);
+          stats_.export_3d_seconds += seconds_since(t3);
+        }
+        if (progress) progress(++done);
+      });
+  stats_.frames_seconds += seconds_since(t0);
+}
+
+void TextureBuilder::add_lidar(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
+                               const std::vector<io::TumPose>& trajectory) {
+  if (!scene_) return;
+  const auto t0 = Clock::now();
+  const auto step = static_cast<std::size_t>(std::max(1, options_.lidar_scan_step));
+  for (std::size_t k = 0; k < scans.size(); k += step) {
+    const auto& s = *scans[k];
+    mrpt::poses::CPose3D robot;
+    if (!pose_at(trajectory, io::to_seconds(s.timestamp), robot)) continue;
+    const auto lidar = robot + s.sensorPose;
+    std::vector<mrpt::math::TPoint3D> ends;
+    for (std::size_t b = 0; b < s.getScanSize(); ++b) {
+      if (!s.getScanRangeValidity(b)) continue;
+      const double r = s.getScanRange(b), a = s.getScanAngle(b);
+      ends.push_back(lidar.composePoint(mrpt::math::TPoint3D(r * std::cos(a), r * std::sin(a), 0)));
+    }
+    scene_->octomap.insert_lidar(ends, {lidar.x(), lidar.y(), lidar.z()});
+    ++stats_.lidar_scans;
+  }
+  stats_.export_3d_seconds += seconds_since(t0);
+}
+
+void TextureBuilder::write_3d(const std::string& dir) {
+  if (!scene_) return;
+  const auto t0 = Clock::now();
+  const auto d = std::filesystem::path(dir);
+  write_pcd((d / "floor.pcd").string(), scene_->floor.points());
+  write_pcd((d / "cloud.pcd").string(), scene_->cloud.points());
+  scene_->octomap.write((d / "map.bt").string(), (d / "map_color.ot").string());
+  write_3d_seconds_ = seconds_since(t0);
+}
+
+}  // namespace slam::texture

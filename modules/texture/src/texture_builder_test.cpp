@@ -1,0 +1,116 @@
+#include "slam/texture/texture_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "slam/io/error.hpp"
+#include "synthetic_floor.hpp"
+#include "test_support.hpp"
+
+namespace slam::texture {
+namespace {
+
+io::GeoRef area() {
+  io::GeoRef g;
+  g.resolution = 0.05;
+  g.origin_x = -2.0;
+  g.origin_y = -3.0;
+  g.width = 140;   // x to 5 m
+  g.height = 120;  // y to 3 m
+  return g;
+}
+
+// Frames along a short path, written as PNGs like a recorded run.
+std::vector<FrameJob> write_run(const std::string& dir, int n) {
+  const KinectModel k;
+  std::vector<FrameJob> jobs;
+  for (int f = 0; f < n; ++f) {
+    FrameJob j;
+    j.t = f * 0.1;
+    j.body_in_world = mrpt::poses::CPose3D(-0.5 + 0.3 * f, 0.2 * std::sin(f), 0, 0.3 * std::sin(0.7 * f), 0, 0);
+    const auto img = test::render_floor(k, j.body_in_world, test::tile_colour);
+    j.disparity_path = dir + "/d" + std::to_string(f) + ".png";
+    j.rgb_path = dir + "/c" + std::to_string(f) + ".png";
+    io::write_depth_png(j.disparity_path, img.disparity);
+    io::write_color_png(j.rgb_path, img.rgb);
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+TEST(TextureBuilder, ReproducesTheSyntheticFloor) {
+  const auto dir = slam::test::temp_dir("texture");
+  const auto jobs = write_run(dir, 6);
+  TextureBuilder b(area(), TextureOptions{});
+  std::size_t last = 0;
+  b.add_frames(jobs, [&](std::size_t done) { last = done; });
+  EXPECT_EQ(last, jobs.size());
+  EXPECT_EQ(b.stats().frames, jobs.size());
+  EXPECT_EQ(b.stats().frames_without_floor, 0u);
+
+  std::vector<std::uint8_t> alpha;
+  const auto img = b.map().image(&alpha);
+  const auto& g = b.map().geo();
+  std::size_t interior = 0, exact = 0, seen = 0;
+  double abs_err = 0;
+  for (int row = 0; row < g.height; ++row)
+    for (int col = 0; col < g.width; ++col) {
+      const std::size_t c = static_cast<std::size_t>(row) * g.width + col;
+      if (!alpha[c]) continue;
+      ++seen;
+      const double x = g.origin_x + (col + 0.5) * g.resolution;
+      const double y = g.origin_y + (g.height - row - 0.5) * g.resolution;
+      const auto truth = test::tile_colour(x, y);
+      for (int k = 0; k < 3; ++k) abs_err += std::abs(img.rgb[3 * c + k] - truth[k]) / 3.0;
+      // Cells a cell away from any tile edge hold one colour only.
+      const double ex = std::abs(std::remainder(x, 0.4)), ey = std::abs(std::remainder(y, 0.4));
+      if (std::min(ex, ey) < 1.5 * g.resolution) continue;
+      ++interior;
+      exact += std::abs(img.rgb[3 * c] - truth[0]) <= 2 && std::abs(img.rgb[3 * c + 1] - truth[1]) <= 2 &&
+               std::abs(img.rgb[3 * c + 2] - truth[2]) <= 2;
+    }
+  EXPECT_EQ(seen, b.map().observed_cells());
+  EXPECT_GT(seen, 2000u);
+  EXPECT_GT(exact, interior * 98 / 100);
+  EXPECT_LT(abs_err / seen, 12.0);
+
+  // The written map: RGBA PNG (unseen cells transparent) + yaml.
+  b.map().write(dir + "/texture.png", dir + "/texture.yaml");
+  const auto back = io::read_color_png(dir + "/texture.png");
+  EXPECT_EQ(back.width, g.width);
+  EXPECT_EQ(back.rgb, img.rgb);
+}
+
+TEST(TextureBuilder, SameResultWithOneOrTwoThreads) {
+  const auto dir = slam::test::temp_dir("texture");
+  const auto jobs = write_run(dir, 8);
+  TextureOptions o;
+  o.threads = 1;
+  TextureBuilder one(area(), o);
+  one.add_frames(jobs);
+  o.threads = 2;
+  TextureBuilder two(area(), o);
+  two.add_frames(jobs);
+  std::vector<std::uint8_t> a1, a2;
+  EXPECT_EQ(one.map().image(&a1).rgb, two.map().image(&a2).rgb);
+  EXPECT_EQ(a1, a2);
+  EXPECT_EQ(one.stats().floor_points, two.stats().floor_points);
+}
+
+TEST(TextureBuilder, MissingImageNamesTheFile) {
+  const auto dir = slam::test::temp_dir("texture");
+  auto jobs = write_run(dir, 3);
+  jobs[1].rgb_path = dir + "/nope.png";
+  TextureBuilder b(area(), TextureOptions{});
+  try {
+    b.add_frames(jobs);
+    FAIL() << "expected InputError";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.png"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace slam::texture
