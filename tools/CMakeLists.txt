@@ -1,3 +1,4 @@
 # tools
 add_subdirectory(slam_eval)
 add_subdirectory(log2rawlog)
+add_subdirectory(slam_sim)

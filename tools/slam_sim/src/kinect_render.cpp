@@ -1,0 +1,115 @@
+#include "slam/sim/kinect_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "slam/sim/sensors.hpp"
+
+namespace slam::sim {
+namespace {
+
+using texture::KinectModel;
+
+/// Disparity of a depth as written to the PNG (without noise).
+double rounded_disparity(double depth) { return std::round(KinectModel::disparity_of_depth(depth)); }
+
+V3 pixel_ray(const KinectModel& k, const Rigid& cam, double i, double j) {
+  return cam.rotate({(i - k.cx) / k.fx, (j - k.cy) / k.fy, 1.0});
+}
+
+}  // namespace
+
+mrpt::poses::CPose3D optical_pose(const mrpt::poses::CPose3D& body, const KinectModel& k) {
+  return body + k.optical_in_body();
+}
+
+io::DepthImage16 render_disparity(const Scene& scene, const KinectModel& k, const mrpt::poses::CPose3D& body,
+                                  const KinectOptions& o, std::mt19937_64& rng) {
+  std::normal_distribution<double> N(0, 1);
+  const Rigid cam = to_rigid(optical_pose(body, k));
+  io::DepthImage16 img;
+  img.width = k.width;
+  img.height = k.height;
+  img.pixels.assign(static_cast<std::size_t>(k.width) * k.height, kInvalidDisparity);
+  for (int j = 0; j < k.height; ++j) {
+    for (int i = 0; i < k.width; ++i) {
+      const double noise = N(rng);  // drawn for every pixel: same sequence whatever hits
+      const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), o.max_depth);
+      if (!hit || hit.t < o.min_depth) continue;
+      const double d = std::round(KinectModel::disparity_of_depth(hit.t) + o.disparity_noise * noise);
+      if (d < 0 || d >= kInvalidDisparity) continue;
+      img.pixels[static_cast<std::size_t>(j) * k.width + i] = static_cast<std::uint16_t>(d);
+    }
+  }
+  return img;
+}
+
+io::ColorImage render_rgb(const Scene& scene, const KinectModel& k, const mrpt::poses::CPose3D& body,
+                          const KinectOptions& o) {
+  const Rigid cam = to_rigid(optical_pose(body, k));
+  const int w = k.width, h = k.height;
+  const double far = 1000.0;
+  io::ColorImage img;
+  img.width = w;
+  img.height = h;
+  img.rgb.assign(static_cast<std::size_t>(w) * h * 3, 0);
+  std::vector<double> zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<double>::infinity());
+  std::vector<std::uint8_t> filled(static_cast<std::size_t>(w) * h, 0);
+  auto put = [&](int c, int r, Rgb col) {
+    std::uint8_t* p = &img.rgb[(static_cast<std::size_t>(r) * w + c) * 3];
+    p[0] = col.r;
+    p[1] = col.g;
+    p[2] = col.b;
+  };
+  // 1. Splat each depth ray to its registered pixel. Valid depths use the dd
+  //    of the rounded disparity, exactly what a consumer computes from the PNG.
+  for (int j = 0; j < h; ++j) {
+    const int r = static_cast<int>(std::lround(KinectModel::rgb_row(j)));
+    if (r < 0 || r >= h) continue;
+    for (int i = 0; i < w; ++i) {
+      const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), far);
+      const double depth = hit ? hit.t : std::numeric_limits<double>::infinity();
+      double dd = 0;  // infinitely far
+      if (hit && hit.t >= o.min_depth && hit.t <= o.max_depth)
+        dd = KinectModel::dd_of_disparity(rounded_disparity(hit.t));
+      else if (hit)
+        dd = 1.03 / hit.t;
+      const int c = static_cast<int>(std::lround(KinectModel::rgb_col(i, dd)));
+      if (c < 0 || c >= w) continue;
+      const std::size_t px = static_cast<std::size_t>(r) * w + c;
+      if (depth < zbuf[px] || !filled[px]) {  // nearest wins
+        zbuf[px] = depth;
+        filled[px] = 1;
+        put(c, r, hit ? hit.color : kBackground);
+      }
+    }
+  }
+  // 2. Fill the rest: invert the registration for the pixel (the column
+  //    depends on dd, so iterate from a neighbour's dd) and cast that ray.
+  const double s = 585.051 / 526.37;
+  for (int r = 0; r < h; ++r) {
+    const double j = (r * 585.051 - 16662.0) / 526.37;
+    double dd = 1.03 / 2.0;
+    for (int c = 0; c < w; ++c) {
+      const std::size_t px = static_cast<std::size_t>(r) * w + c;
+      if (filled[px]) {
+        if (std::isfinite(zbuf[px])) dd = 1.03 / zbuf[px];
+        continue;
+      }
+      Hit hit;
+      for (int it = 0; it < 3; ++it) {
+        const double i = c * s - (19276.0 - 4.5 * 1750.46 * dd) / 526.37;
+        hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), far);
+        const double next = hit ? 1.03 / hit.t : 0.0;
+        if (std::abs(next - dd) < 1e-4) break;
+        dd = next;
+      }
+      put(c, r, hit ? hit.color : kBackground);
+    }
+  }
+  return img;
+}
+
+}  // namespace slam::sim

@@ -1,0 +1,336 @@
+#include "slam/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <sstream>
+
+#include "slam/io/atomic_file.hpp"
+#include "slam/io/error.hpp"
+#include "slam/io/images.hpp"
+#include "slam/io/npz.hpp"
+#include "slam/io/tum.hpp"
+#include "slam/sim/floor_texture.hpp"
+#include "slam/sim/kinect_render.hpp"
+#include "slam/sim/parallel.hpp"
+#include "slam/sim/raycast.hpp"
+#include "slam/sim/sensors.hpp"
+#include "slam/sim/trajectory.hpp"
+
+namespace slam::sim {
+namespace fs = std::filesystem;
+using io::NpyArray;
+
+namespace {
+
+std::vector<double> absolute(const std::vector<double>& t, double t0) {
+  std::vector<double> out(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = t0 + t[i];
+  return out;
+}
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string rgb_json(Rgb c) {
+  return "[" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + "]";
+}
+
+double segment_distance(V2 p, V2 a, V2 b) {
+  const V2 e = b - a;
+  const double l2 = dot(e, e);
+  const double s = l2 > 0 ? std::clamp(dot(p - a, e) / l2, 0.0, 1.0) : 0.0;
+  return norm(p - (a + s * e));
+}
+
+/// Distance from p to the nearest wall or obstacle outline.
+double clearance(const World& w, V2 p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& s : w.walls) d = std::min(d, segment_distance(p, s.a, s.b));
+  for (const auto& c : w.cylinders) d = std::min(d, norm(p - c.center) - c.radius);
+  for (const auto& b : w.boxes) {
+    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const V2 q = p - b.center;
+    const double u = std::abs(c * q.x + s * q.y) - b.size.x / 2, v = std::abs(-s * q.x + c * q.y) - b.size.y / 2;
+    d = std::min(d, std::hypot(std::max(u, 0.0), std::max(v, 0.0)) + std::min(std::max(u, v), 0.0));
+  }
+  return d;
+}
+
+/// ROS map_server occupancy: 0 occupied, 254 free (reachable from the start
+/// by 4-connected flood fill), 205 unknown; row 0 is the top (max y).
+std::vector<std::uint8_t> occupancy(const World& w, V2 start, int& width, int& height) {
+  const double res = w.occupancy_resolution;
+  width = std::max(1, static_cast<int>(std::ceil((w.hi.x - w.lo.x) / res)));
+  height = std::max(1, static_cast<int>(std::ceil((w.hi.y - w.lo.y) / res)));
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(width) * height, 0);  // rows from lo.y up; 1 = occupied
+  auto cell = [&](int c, int r) -> std::uint8_t& { return occ[static_cast<std::size_t>(r) * width + c]; };
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) {
+      const V2 p{w.lo.x + (c + 0.5) * res, w.lo.y + (r + 0.5) * res};
+      // A cell is occupied when the surface passes within half a cell (the cell's inscribed disc,
+      // widened to its corners so thin walls never leave gaps).
+      if (clearance(w, p) <= res * 0.7072) cell(c, r) = 1;
+    }
+  }
+  std::vector<std::uint8_t> out(occ.size(), 205);
+  const int c0 = static_cast<int>((start.x - w.lo.x) / res), r0 = static_cast<int>((start.y - w.lo.y) / res);
+  std::vector<std::pair<int, int>> stack;
+  if (c0 >= 0 && c0 < width && r0 >= 0 && r0 < height && !cell(c0, r0)) stack.push_back({c0, r0});
+  std::vector<std::uint8_t> seen(occ.size(), 0);
+  while (!stack.empty()) {
+    const auto [c, r] = stack.back();
+    stack.pop_back();
+    const std::size_t k = static_cast<std::size_t>(r) * width + c;
+    if (seen[k]) continue;
+    seen[k] = 1;
+    out[k] = 254;
+    const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+    for (int n = 0; n < 4; ++n) {
+      const int cc = c + dc[n], rr = r + dr[n];
+      if (cc >= 0 && cc < width && rr >= 0 && rr < height && !cell(cc, rr) &&
+          !seen[static_cast<std::size_t>(rr) * width + cc])
+        stack.push_back({cc, rr});
+    }
+  }
+  for (std::size_t k = 0; k < occ.size(); ++k)
+    if (occ[k]) out[k] = 0;
+  // Flip so the first image row is the top of the map.
+  std::vector<std::uint8_t> img(out.size());
+  for (int r = 0; r < height; ++r)
+    std::copy_n(&out[static_cast<std::size_t>(r) * width], width, &img[static_cast<std::size_t>(height - 1 - r) * width]);
+  return img;
+}
+
+void write_map_yaml(const std::string& path, const std::string& image, double res, V2 origin, bool occupancy_map,
+                    const std::string& comment) {
+  std::string y = "# " + comment + "\n";
+  y += "image: " + image + "\nresolution: " + num(res) + "\norigin: [" + num(origin.x) + ", " + num(origin.y) +
+       ", 0.0]\n";
+  if (occupancy_map) y += "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  io::write_text_file(path, y);
+}
+
+std::vector<io::TumPose> poses_at(const TrueMotion& m, const std::vector<double>& t, double t0) {
+  std::vector<io::TumPose> out;
+  out.reserve(t.size());
+  for (double s : t) out.push_back({t0 + s, m.pose3d(s)});
+  return out;
+}
+
+/// Removes images of an earlier, longer run so the folder holds exactly this run.
+void remove_stale(const fs::path& dir, const std::string& prefix, std::size_t count) {
+  if (!fs::is_directory(dir)) return;
+  const std::regex re(prefix + "_([0-9]+)\\.png");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, re) && std::stoull(m[1]) > count) fs::remove(e.path());
+  }
+}
+
+std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderData& enc, const ImuData& imu) {
+  const auto& r = sc.robot;
+  const auto& k = r.kinect;
+  std::ostringstream j;
+  j << "{\n";
+  j << "  \"generator\": \"slam_sim\",\n  \"name\": \"" << sc.name << "\",\n  \"seed\": " << sc.seed
+    << ",\n  \"dataset\": " << sc.dataset << ",\n  \"start_time\": " << num(sc.start_time)
+    << ",\n  \"duration\": " << num(s.duration) << ",\n  \"path_length\": " << num(s.path_length) << ",\n";
+  j << "  \"frames\": \"world: x-y floor plane, z up; body: x forward, y left, z up, origin on the floor between "
+       "the wheels; poses in ground_truth/*.tum are body poses\",\n";
+  j << "  \"robot\": {\"meters_per_tick\": " << num(r.meters_per_tick) << ", \"track_width\": " << num(r.track_width)
+    << ", \"wheelbase\": " << num(r.wheelbase) << ", \"wheel_scale_FR_FL_RR_RL\": [" << num(enc.scale[0]) << ", "
+    << num(enc.scale[1]) << ", " << num(enc.scale[2]) << ", " << num(enc.scale[3]) << "]},\n";
+  j << "  \"encoders\": {\"rate\": " << num(sc.encoders.clock.rate) << ", \"jitter\": " << num(sc.encoders.clock.jitter)
+    << ", \"slip_std\": " << num(sc.encoders.slip_std) << ", \"samples\": " << s.encoders << "},\n";
+  j << "  \"imu\": {\"position\": [0, 0, 0], \"rate\": " << num(sc.imu.clock.rate) << ", \"gyro_noise\": "
+    << num(sc.imu.gyro_noise) << ", \"gyro_bias_walk\": " << num(sc.imu.gyro_bias_walk) << ", \"gyro_bias_initial\": ["
+    << num(imu.gyro_bias0[0]) << ", " << num(imu.gyro_bias0[1]) << ", " << num(imu.gyro_bias0[2])
+    << "], \"accel_noise_g\": " << num(sc.imu.accel_noise) << ", \"accel_bias_g\": [" << num(imu.accel_bias[0]) << ", "
+    << num(imu.accel_bias[1]) << ", " << num(imu.accel_bias[2]) << "], \"samples\": " << s.imu << "},\n";
+  j << "  \"lidar\": {\"x\": " << num(r.lidar_x) << ", \"y\": " << num(r.lidar_y) << ", \"z\": " << num(r.lidar_z)
+    << ", \"roll\": 0, \"pitch\": 0, \"yaw\": 0, \"rate\": " << num(sc.lidar.clock.rate) << ", \"beams\": " << kLidarBeams
+    << ", \"angle_min\": " << num(kLidarAngleMin) << ", \"angle_increment\": " << num(kLidarIncrement)
+    << ", \"range_min\": " << num(sc.lidar.range_min) << ", \"range_max\": " << num(sc.lidar.range_max)
+    << ", \"range_noise\": " << num(sc.lidar.range_noise) << ", \"dropout\": " << num(sc.lidar.dropout)
+    << ", \"dropout_value\": 0, \"no_return_value\": " << num(sc.lidar.range_max)
+    << ", \"valid\": \"range_min <= r < range_max\", \"scans\": " << s.scans << "},\n";
+  j << "  \"kinect\": {\"x\": " << num(k.x) << ", \"y\": " << num(k.y) << ", \"z\": " << num(k.z) << ", \"roll\": "
+    << num(k.roll) << ", \"pitch\": " << num(k.pitch) << ", \"yaw\": " << num(k.yaw)
+    << ", \"rotation_order\": \"ZYX (yaw, pitch, roll); positive pitch looks down\", \"width\": " << k.width
+    << ", \"height\": " << k.height << ", \"fx\": " << num(k.fx) << ", \"fy\": " << num(k.fy) << ", \"cx\": "
+    << num(k.cx) << ", \"cy\": " << num(k.cy) << ", \"rate\": " << num(sc.kinect.clock.rate) << ", \"min_depth\": "
+    << num(sc.kinect.min_depth) << ", \"max_depth\": " << num(sc.kinect.max_depth)
+    << ", \"invalid_disparity\": " << kInvalidDisparity << ", \"disparity_frames\": " << s.disparity
+    << ", \"rgb_frames\": " << s.rgb << "},\n";
+  j << "  \"walls\": " << sc.world.walls.size() << ", \"boxes\": " << sc.world.boxes.size()
+    << ", \"cylinders\": " << sc.world.cylinders.size() << ",\n";
+  j << "  \"ramps\": [";
+  for (std::size_t i = 0; i < sc.world.ramps.size(); ++i) {
+    const auto& rp = sc.world.ramps[i];
+    j << (i ? ", " : "") << "{\"center\": [" << num(rp.center.x) << ", " << num(rp.center.y) << "], \"length\": "
+      << num(rp.length) << ", \"width\": " << num(rp.width) << ", \"yaw\": " << num(rp.yaw) << ", \"rise\": "
+      << num(rp.rise) << ", \"flat\": " << num(rp.flat) << ", \"side_color\": " << rgb_json(rp.side_color) << "}";
+  }
+  j << "],\n  \"min_clearance\": " << num(s.min_clearance) << "\n}\n";
+  return j.str();
+}
+
+}  // namespace
+
+SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
+  const int threads = thread_count(opt.threads);
+  auto progress = [&](const std::string& stage, std::size_t done, std::size_t total) {
+    if (opt.progress) opt.progress(stage, done, total);
+  };
+  const fs::path out(out_dir), gt = out / "ground_truth";
+  std::error_code ec;
+  fs::create_directories(gt, ec);
+  if (ec) io::fail(out_dir, "cannot create output folder: " + ec.message());
+  const std::string N = std::to_string(sc.dataset);
+  const double t0 = sc.start_time;
+
+  SimSummary sum;
+  progress("motion", 0, 1);
+  const TrueMotion motion = make_motion(sc);
+  sum.duration = motion.duration();
+  {
+    // Path length of the body centre, from the planar poses at 20 Hz.
+    auto prev = motion.pose2d(0);
+    sum.min_clearance = std::numeric_limits<double>::infinity();
+    double worst_t = 0;
+    for (double t = 0.05; t <= motion.duration(); t += 0.05) {
+      const auto p = motion.pose2d(t);
+      sum.path_length += std::hypot(p.x() - prev.x(), p.y() - prev.y());
+      prev = p;
+      const double c = clearance(sc.world, {p.x(), p.y()});
+      if (c < sum.min_clearance) sum.min_clearance = c, worst_t = t;
+    }
+    if (sum.min_clearance < 0.3)
+      sum.warnings.push_back("the path passes " + num(sum.min_clearance) + " m from a wall or obstacle at t = " +
+                             num(worst_t) + " s (the robot is ~0.3 m in radius)");
+  }
+
+  progress("floor texture", 0, 1);
+  const FloorTexture floor = make_floor_texture(sc.world, threads);
+  const Scene scene(sc.world, &floor);
+
+  progress("encoders", 0, 1);
+  const EncoderData enc = simulate_encoders(motion, sc.encoders, sc.robot, sc.seed);
+  const ImuData imu = simulate_imu(motion, sc.imu, sc.seed);
+  sum.encoders = enc.t.size();
+  sum.imu = imu.t.size();
+  if (enc.t.size() < 2 || imu.t.size() < 2) io::fail(sc.ini_path, "[motion]: the run is too short to hold sensor data");
+  io::write_npz((out / ("Encoders" + N + ".npz")).string(),
+                {{"counts", NpyArray::from_int16(enc.counts, {4, enc.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(enc.t, t0), {enc.t.size()})}},
+                true);
+  io::write_npz((out / ("Imu" + N + ".npz")).string(),
+                {{"angular_velocity", NpyArray::from_double(imu.gyro, {3, imu.t.size()})},
+                 {"linear_acceleration", NpyArray::from_double(imu.accel, {3, imu.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(imu.t, t0), {imu.t.size()})}},
+                true);
+
+  progress("lidar", 0, 1);
+  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed, threads);
+  sum.scans = lidar.t.size();
+  io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
+                {{"angle_min", NpyArray::scalar(kLidarAngleMin)},
+                 {"angle_max", NpyArray::scalar(kLidarAngleMin + (kLidarBeams - 1) * kLidarIncrement)},
+                 {"angle_increment", NpyArray::scalar(kLidarIncrement)},
+                 {"range_min", NpyArray::scalar(sc.lidar.range_min)},
+                 {"range_max", NpyArray::scalar(sc.lidar.range_max)},
+                 {"ranges", NpyArray::from_float(lidar.ranges, {static_cast<std::size_t>(kLidarBeams), lidar.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(lidar.t, t0), {lidar.t.size()})}},
+                true);
+
+  // Kinect: disparity and RGB on their own clocks, each frame rendered at its own true pose.
+  std::vector<double> td, tr;
+  if (sc.kinect.enabled) {
+    std::mt19937_64 clock_d(stream_seed(sc.seed, "kinect/disparity_clock"));
+    std::mt19937_64 clock_r(stream_seed(sc.seed, "kinect/rgb_clock"));
+    td = make_stamps(sc.kinect.clock, motion.duration(), clock_d);
+    ClockOptions rc = sc.kinect.clock;
+    rc.start_delay += sc.kinect.rgb_offset;
+    tr = make_stamps(rc, motion.duration(), clock_r);
+    if (sc.kinect.max_frames > 0) {
+      td.resize(std::min<std::size_t>(td.size(), sc.kinect.max_frames));
+      tr.resize(std::min<std::size_t>(tr.size(), sc.kinect.max_frames));
+    }
+  }
+  sum.disparity = td.size();
+  sum.rgb = tr.size();
+  const fs::path ddir = out / "dataRGBD" / ("Disparity" + N), rdir = out / "dataRGBD" / ("RGB" + N);
+  if (sc.kinect.enabled) {
+    fs::create_directories(ddir);
+    fs::create_directories(rdir);
+    const std::uint64_t kseed = stream_seed(sc.seed, "kinect");
+    const std::size_t total = td.size() + tr.size();
+    std::mutex m;
+    std::size_t done = 0;
+    parallel_for(total, threads, [&](std::size_t f) {
+      if (f < td.size()) {
+        std::mt19937_64 rng(stream_seed(kseed, "disparity" + std::to_string(f)));
+        const auto img = render_disparity(scene, sc.robot.kinect, motion.pose3d(td[f]), sc.kinect, rng);
+        io::write_depth_png((ddir / ("disparity" + N + "_" + std::to_string(f + 1) + ".png")).string(), img);
+      } else {
+        const std::size_t g = f - td.size();
+        const auto img = render_rgb(scene, sc.robot.kinect, motion.pose3d(tr[g]), sc.kinect);
+        io::write_color_png((rdir / ("rgb" + N + "_" + std::to_string(g + 1) + ".png")).string(), img);
+      }
+      std::lock_guard<std::mutex> lock(m);
+      progress("kinect frames", ++done, total);
+    });
+  }
+  remove_stale(ddir, "disparity" + N, td.size());
+  remove_stale(rdir, "rgb" + N, tr.size());
+  // Kinect<N>.npz needs at least one stamp per stream to load; an empty run keeps the key with no samples.
+  io::write_npz((out / ("Kinect" + N + ".npz")).string(),
+                {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
+                 {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
+                true);
+
+  // Ground truth.
+  progress("ground truth", 0, 1);
+  std::vector<double> all = enc.t;
+  for (const auto& v : {std::cref(imu.t), std::cref(lidar.t), std::cref(td), std::cref(tr)})
+    all.insert(all.end(), v.get().begin(), v.get().end());
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  const std::string body = "true body pose (x forward, y left, z up; origin on the floor) in the world frame";
+  io::write_tum((gt / "trajectory.tum").string(), poses_at(motion, all, t0), body + " at every sensor stamp");
+  io::write_tum((gt / "lidar.tum").string(), poses_at(motion, lidar.t, t0), body + " at each Hokuyo stamp");
+  io::write_tum((gt / "disparity.tum").string(), poses_at(motion, td, t0), body + " at each disparity stamp");
+  io::write_tum((gt / "rgb.tum").string(), poses_at(motion, tr, t0), body + " at each RGB stamp");
+
+  const auto start = motion.pose2d(0);
+  int ow = 0, oh = 0;
+  const auto occ = occupancy(sc.world, {start.x(), start.y()}, ow, oh);
+  io::write_gray_image((gt / "occupancy.png").string(), ow, oh, occ);
+  write_map_yaml((gt / "occupancy.yaml").string(), "occupancy.png", sc.world.occupancy_resolution, sc.world.lo, true,
+                 "true occupancy (ROS map_server): black occupied, white free (reachable), grey unknown");
+  io::ColorImage tex;
+  tex.width = floor.width;
+  tex.height = floor.height;
+  tex.rgb.resize(floor.rgb.size());
+  const std::size_t row = static_cast<std::size_t>(floor.width) * 3;
+  for (int r = 0; r < floor.height; ++r)
+    std::copy_n(&floor.rgb[r * row], row, &tex.rgb[(floor.height - 1 - r) * row]);
+  io::write_color_png((gt / "floor_texture.png").string(), tex);
+  write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", floor.resolution, floor.origin, false,
+                 "true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner");
+  io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu));
+  return sum;
+}
+
+}  // namespace slam::sim

@@ -1,0 +1,495 @@
+#include "slam/sim/world.hpp"
+
+#include <mrpt/config/CConfigFile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "slam/io/error.hpp"
+
+namespace slam::sim {
+namespace fs = std::filesystem;
+
+double Ramp::height_at(V2 p) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const V2 d = p - center;
+  const double u = c * d.x + s * d.y, v = -s * d.x + c * d.y;
+  if (std::abs(u) > length / 2 || std::abs(v) > width / 2) return 0.0;
+  const double slope_len = (length - flat) / 2;
+  const double from_end = length / 2 - std::abs(u);  // distance from the nearer end
+  if (slope_len <= 0 || from_end >= slope_len) return rise;
+  return rise * from_end / slope_len;
+}
+
+void World::compute_bounds() {
+  const double inf = std::numeric_limits<double>::infinity();
+  lo = {inf, inf};
+  hi = {-inf, -inf};
+  auto grow = [&](V2 p, double r) {
+    lo.x = std::min(lo.x, p.x - r);
+    lo.y = std::min(lo.y, p.y - r);
+    hi.x = std::max(hi.x, p.x + r);
+    hi.y = std::max(hi.y, p.y + r);
+  };
+  for (const auto& w : walls) grow(w.a, 0), grow(w.b, 0);
+  for (const auto& b : boxes) grow(b.center, 0.5 * std::hypot(b.size.x, b.size.y));
+  for (const auto& c : cylinders) grow(c.center, c.radius);
+  for (const auto& r : ramps) grow(r.center, 0.5 * std::hypot(r.length, r.width));
+  if (!(lo.x <= hi.x)) lo = hi = {0, 0};
+  lo = lo - V2{margin, margin};
+  hi = hi + V2{margin, margin};
+}
+
+double World::floor_height(V2 p) const {
+  double h = 0;
+  for (const auto& r : ramps) h = std::max(h, r.height_at(p));
+  return h;
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+}
+
+/// Strict reader over MRPT's CConfigFile: every value is parsed fully (a
+/// typo is an error, not a silent 0), inline ';'/'#' comments are removed,
+/// and keys never read are reported as unknown.
+class Ini {
+ public:
+  explicit Ini(const std::string& path) : path_(path) {
+    if (!fs::is_regular_file(path)) io::fail(path, "scenario ini not found");
+    try {
+      cfg_ = std::make_unique<mrpt::config::CConfigFile>(path);
+    } catch (const std::exception& e) {
+      io::fail(path, std::string("cannot parse ini: ") + e.what());
+    }
+    check_duplicates();
+  }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void bad(const std::string& sec, const std::string& key, const std::string& what) const {
+    io::fail(path_, "[" + sec + "] " + key + ": " + what);
+  }
+  bool has(const std::string& sec, const std::string& key) const { return cfg_->keyExists(sec, key); }
+  std::vector<std::string> keys(const std::string& sec) {
+    std::vector<std::string> k;
+    if (cfg_->sectionExists(sec)) cfg_->getAllKeys(sec, k);
+    std::sort(k.begin(), k.end());
+    for (const auto& key : k) used_.insert(sec + "/" + key);
+    return k;
+  }
+  std::string str(const std::string& sec, const std::string& key, const std::string& def) {
+    used_.insert(sec + "/" + key);
+    if (!has(sec, key)) return def;
+    std::string v = cfg_->read_string(sec, key, "");
+    for (const char c : {';', '#'}) {
+      const auto p = v.find(c);
+      if (p != std::string::npos) v = v.substr(0, p);
+    }
+    return trim(v);
+  }
+  double num(const std::string& sec, const std::string& key, double def) {
+    const std::string v = str(sec, key, "");
+    if (v.empty()) {
+      if (has(sec, key)) bad(sec, key, "empty value, expected a number");
+      return def;
+    }
+    return parse_number(sec, key, v);
+  }
+  double positive(const std::string& sec, const std::string& key, double def) {
+    const double v = num(sec, key, def);
+    if (!(v > 0)) bad(sec, key, "must be positive");
+    return v;
+  }
+  double non_negative(const std::string& sec, const std::string& key, double def) {
+    const double v = num(sec, key, def);
+    if (!(v >= 0)) bad(sec, key, "must not be negative");
+    return v;
+  }
+  double probability(const std::string& sec, const std::string& key, double def) {
+    const double v = num(sec, key, def);
+    if (!(v >= 0 && v <= 1)) bad(sec, key, "must be in [0, 1]");
+    return v;
+  }
+  int integer(const std::string& sec, const std::string& key, int def) {
+    const double v = num(sec, key, def);
+    if (v != std::floor(v) || std::abs(v) > 1e9) bad(sec, key, "expected an integer");
+    return static_cast<int>(v);
+  }
+  bool boolean(const std::string& sec, const std::string& key, bool def) {
+    const std::string v = str(sec, key, "");
+    if (v.empty()) return def;
+    if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+    if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+    bad(sec, key, "expected true or false, got '" + v + "'");
+  }
+  std::vector<double> numbers(const std::string& sec, const std::string& key, const std::string& text) const {
+    std::vector<double> out;
+    std::string t = text;
+    std::replace(t.begin(), t.end(), ',', ' ');
+    std::istringstream in(t);
+    std::string tok;
+    while (in >> tok) out.push_back(parse_number(sec, key, tok));
+    return out;
+  }
+  Rgb color(const std::string& sec, const std::string& key, const std::string& text) const {
+    const auto v = numbers(sec, key, text);
+    if (v.size() != 3) bad(sec, key, "expected a colour 'R G B' (or R,G,B) with values 0..255");
+    for (double c : v)
+      if (c < 0 || c > 255 || c != std::floor(c)) bad(sec, key, "colour components must be integers 0..255");
+    return {static_cast<std::uint8_t>(v[0]), static_cast<std::uint8_t>(v[1]), static_cast<std::uint8_t>(v[2])};
+  }
+  Rgb color(const std::string& sec, const std::string& key, Rgb def) {
+    const std::string v = str(sec, key, "");
+    return v.empty() ? def : color(sec, key, v);
+  }
+  double parse_number(const std::string& sec, const std::string& key, const std::string& tok) const {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(tok, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != tok.size() || !std::isfinite(v)) bad(sec, key, "'" + tok + "' is not a finite number");
+    return v;
+  }
+
+  /// Every section and key must be one this program reads.
+  void check_unused(const std::set<std::string>& sections) const {
+    std::vector<std::string> secs;
+    cfg_->getAllSections(secs);
+    for (const auto& s : secs) {
+      if (s.empty()) continue;
+      if (!sections.count(s)) io::fail(path_, "unknown section [" + s + "]");
+      std::vector<std::string> k;
+      cfg_->getAllKeys(s, k);
+      for (const auto& key : k)
+        if (!used_.count(s + "/" + key)) bad(s, key, "unknown key");
+    }
+  }
+
+ private:
+  // MRPT keeps the last of repeated keys silently; a repeated wall name is
+  // almost always a copy-paste slip, so say so.
+  void check_duplicates() const {
+    std::ifstream in(path_);
+    std::string line, sec;
+    std::set<std::string> seen;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      line = trim(line);
+      if (line.empty() || line[0] == ';' || line[0] == '#' || line[0] == '@' || line.rfind("//", 0) == 0) continue;
+      if (line[0] == '[') {
+        sec = trim(line.substr(1, line.find(']') - 1));
+        continue;
+      }
+      const auto eq = line.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string key = trim(line.substr(0, eq));
+      if (!seen.insert(sec + "/" + key).second)
+        io::fail(path_, "line " + std::to_string(n) + ": [" + sec + "] " + key + ": key given twice");
+    }
+  }
+
+  std::string path_;
+  std::unique_ptr<mrpt::config::CConfigFile> cfg_;
+  std::set<std::string> used_;
+};
+
+struct ShapeLine {
+  std::string kind;
+  std::vector<double> args;
+  std::map<std::string, std::string> opts;
+};
+
+ShapeLine parse_shape(const Ini& ini, const std::string& sec, const std::string& key, const std::string& text) {
+  ShapeLine s;
+  std::istringstream in(text);
+  std::string tok;
+  in >> s.kind;
+  if (s.kind.empty()) ini.bad(sec, key, "empty shape");
+  while (in >> tok) {
+    const auto eq = tok.find('=');
+    if (eq != std::string::npos) {
+      s.opts[tok.substr(0, eq)] = tok.substr(eq + 1);
+    } else {
+      s.args.push_back(ini.parse_number(sec, key, tok));
+    }
+  }
+  return s;
+}
+
+struct SurfaceOpts {
+  double height;
+  Rgb color;
+  Material material;
+};
+
+SurfaceOpts surface(const Ini& ini, const std::string& sec, const std::string& key, ShapeLine& s,
+                    SurfaceOpts def, const std::set<std::string>& extra = {}) {
+  for (const auto& [k, v] : s.opts) {
+    if (k == "height") {
+      def.height = ini.parse_number(sec, key, v);
+      if (!(def.height > 0)) ini.bad(sec, key, "height must be positive");
+    } else if (k == "color") {
+      def.color = ini.color(sec, key, v);
+    } else if (k == "material") {
+      if (v == "normal") def.material = Material::Normal;
+      else if (v == "glass") def.material = Material::Glass;
+      else if (v == "dark") def.material = Material::Dark;
+      else ini.bad(sec, key, "material must be normal, glass or dark, got '" + v + "'");
+    } else if (!extra.count(k)) {
+      ini.bad(sec, key, "unknown option '" + k + "='");
+    }
+  }
+  return def;
+}
+
+void need_args(const Ini& ini, const std::string& sec, const std::string& key, const ShapeLine& s,
+               std::size_t n, const std::string& usage) {
+  if (s.args.size() != n) ini.bad(sec, key, "'" + s.kind + "' takes " + usage);
+}
+
+void read_walls(Ini& ini, World& w, SurfaceOpts def) {
+  const std::string sec = "walls";
+  for (const auto& key : ini.keys(sec)) {
+    ShapeLine s = parse_shape(ini, sec, key, ini.str(sec, key, ""));
+    const SurfaceOpts o = surface(ini, sec, key, s, def);
+    std::vector<V2> pts;
+    bool closed = false;
+    if (s.kind == "segment") {
+      need_args(ini, sec, key, s, 4, "x0 y0 x1 y1");
+    } else if (s.kind == "rectangle") {
+      need_args(ini, sec, key, s, 4, "xmin ymin xmax ymax");
+      s.args = {s.args[0], s.args[1], s.args[2], s.args[1], s.args[2], s.args[3], s.args[0], s.args[3]};
+      closed = true;
+    } else if (s.kind == "polyline" || s.kind == "polygon") {
+      closed = s.kind == "polygon";
+      if (s.args.size() % 2 != 0 || s.args.size() < (closed ? 6u : 4u))
+        ini.bad(sec, key, "'" + s.kind + "' takes x y pairs (at least " + (closed ? "3" : "2") + " points)");
+    } else {
+      ini.bad(sec, key, "unknown wall kind '" + s.kind + "' (segment, polyline, polygon, rectangle)");
+    }
+    for (std::size_t i = 0; i + 1 < s.args.size(); i += 2) pts.push_back({s.args[i], s.args[i + 1]});
+    if (closed) pts.push_back(pts.front());
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      if (norm(pts[i + 1] - pts[i]) < 1e-9) ini.bad(sec, key, "zero-length wall segment");
+      w.walls.push_back({pts[i], pts[i + 1], o.height, o.color, o.material});
+    }
+  }
+}
+
+void read_obstacles(Ini& ini, World& w) {
+  const std::string sec = "obstacles";
+  for (const auto& key : ini.keys(sec)) {
+    ShapeLine s = parse_shape(ini, sec, key, ini.str(sec, key, ""));
+    if (s.kind == "box") {
+      if (s.args.size() != 4 && s.args.size() != 5) ini.bad(sec, key, "'box' takes cx cy size_x size_y [yaw_deg]");
+      const SurfaceOpts o = surface(ini, sec, key, s, {0.8, {140, 100, 60}, Material::Normal});
+      Box b;
+      b.center = {s.args[0], s.args[1]};
+      b.size = {s.args[2], s.args[3]};
+      if (!(b.size.x > 0 && b.size.y > 0)) ini.bad(sec, key, "box sizes must be positive");
+      b.yaw = s.args.size() == 5 ? s.args[4] * M_PI / 180 : 0.0;
+      b.height = o.height;
+      b.color = o.color;
+      b.material = o.material;
+      w.boxes.push_back(b);
+    } else if (s.kind == "cylinder") {
+      need_args(ini, sec, key, s, 3, "cx cy radius");
+      const SurfaceOpts o = surface(ini, sec, key, s, {0.8, {60, 120, 160}, Material::Normal});
+      if (!(s.args[2] > 0)) ini.bad(sec, key, "radius must be positive");
+      w.cylinders.push_back({{s.args[0], s.args[1]}, s.args[2], o.height, o.color, o.material});
+    } else {
+      ini.bad(sec, key, "unknown obstacle kind '" + s.kind + "' (box, cylinder)");
+    }
+  }
+}
+
+void read_ramps(Ini& ini, World& w) {
+  const std::string sec = "ramps";
+  for (const auto& key : ini.keys(sec)) {
+    ShapeLine s = parse_shape(ini, sec, key, ini.str(sec, key, ""));
+    if (s.kind != "ramp") ini.bad(sec, key, "unknown ramp kind '" + s.kind + "' (ramp)");
+    need_args(ini, sec, key, s, 6, "cx cy length width yaw_deg rise [flat=m] [color=R,G,B]");
+    Ramp r;
+    r.center = {s.args[0], s.args[1]};
+    r.length = s.args[2];
+    r.width = s.args[3];
+    r.yaw = s.args[4] * M_PI / 180;
+    r.rise = s.args[5];
+    r.flat = 0;
+    for (const auto& [k, v] : s.opts) {
+      if (k == "flat") r.flat = ini.parse_number(sec, key, v);
+      else if (k == "color") r.side_color = ini.color(sec, key, v);
+      else ini.bad(sec, key, "unknown option '" + k + "='");
+    }
+    if (!(r.length > 0 && r.width > 0)) ini.bad(sec, key, "length and width must be positive");
+    if (!(r.rise > 0 && r.rise < 1.0)) ini.bad(sec, key, "rise must be in (0, 1) m");
+    if (!(r.flat >= 0 && r.flat < r.length)) ini.bad(sec, key, "flat must be in [0, length)");
+    w.ramps.push_back(r);
+  }
+}
+
+void read_clock(Ini& ini, const std::string& sec, ClockOptions& c) {
+  c.rate = ini.positive(sec, "rate", c.rate);
+  c.jitter = ini.non_negative(sec, "jitter", c.jitter);
+  if (c.jitter > 0.25 / c.rate) ini.bad(sec, "jitter", "must be under a quarter of the sample period");
+  c.start_delay = ini.non_negative(sec, "start_delay", c.start_delay);
+  c.end_early = ini.non_negative(sec, "end_early", c.end_early);
+}
+
+std::string resolve(const std::string& ini_path, const std::string& p) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(ini_path).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& ini_path, long long seed_override) {
+  Ini ini(ini_path);
+  Scenario sc;
+  sc.ini_path = ini_path;
+  sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());
+  const int seed = ini.integer("world", "seed", 1);
+  if (seed < 0) ini.bad("world", "seed", "must not be negative");
+  sc.seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override) : static_cast<std::uint64_t>(seed);
+  sc.dataset = ini.integer("world", "dataset", 20);
+  if (sc.dataset < 0) ini.bad("world", "dataset", "must not be negative");
+  sc.start_time = ini.positive("world", "start_time", sc.start_time);
+  World& w = sc.world;
+  w.margin = ini.non_negative("world", "margin", w.margin);
+  w.occupancy_resolution = ini.positive("world", "occupancy_resolution", w.occupancy_resolution);
+  SurfaceOpts wall_def{ini.positive("world", "wall_height", 2.5), ini.color("world", "wall_color", Rgb{205, 200, 190}),
+                       Material::Normal};
+  read_walls(ini, w, wall_def);
+  read_obstacles(ini, w);
+  read_ramps(ini, w);
+  if (w.walls.empty() && w.boxes.empty() && w.cylinders.empty()) io::fail(ini_path, "[walls]: the world has no walls or obstacles");
+
+  FloorStyle& f = w.floor;
+  f.seed = ini.has("floor", "seed") ? static_cast<std::uint64_t>(ini.integer("floor", "seed", 1)) : sc.seed;
+  f.resolution = ini.positive("floor", "resolution", f.resolution);
+  if (f.resolution > 0.05) ini.bad("floor", "resolution", "must be at most 0.05 m (features are a few cm)");
+  f.tile_size = ini.positive("floor", "tile_size", f.tile_size);
+  f.grout_width = ini.non_negative("floor", "grout_width", f.grout_width);
+  f.tile_a = ini.color("floor", "tile_color_a", f.tile_a);
+  f.tile_b = ini.color("floor", "tile_color_b", f.tile_b);
+  f.grout = ini.color("floor", "grout_color", f.grout);
+  f.tile_tint = ini.non_negative("floor", "tile_tint", f.tile_tint);
+  f.noise_amplitude = ini.non_negative("floor", "noise_amplitude", f.noise_amplitude);
+  f.noise_scale = ini.positive("floor", "noise_scale", f.noise_scale);
+  f.patches_per_m2 = ini.integer("floor", "patches_per_m2", f.patches_per_m2);
+  f.patch_min = ini.positive("floor", "patch_min", f.patch_min);
+  f.patch_max = ini.positive("floor", "patch_max", f.patch_max);
+  if (f.patch_max < f.patch_min) ini.bad("floor", "patch_max", "must not be below patch_min");
+  w.compute_bounds();
+  const double texels = (w.hi.x - w.lo.x) / f.resolution * (w.hi.y - w.lo.y) / f.resolution;
+  if (texels > 1.5e8) ini.bad("floor", "resolution", "the floor raster would exceed 150 Mtexels; use a coarser one");
+
+  RobotOptions& r = sc.robot;
+  r.meters_per_tick = ini.positive("robot", "meters_per_tick", r.meters_per_tick);
+  r.track_width = ini.positive("robot", "track_width", r.track_width);
+  r.wheelbase = ini.positive("robot", "wheelbase", r.wheelbase);
+  r.lidar_x = ini.num("robot", "lidar_x", r.lidar_x);
+  r.lidar_y = ini.num("robot", "lidar_y", r.lidar_y);
+  r.lidar_z = ini.positive("robot", "lidar_z", r.lidar_z);
+  auto& k = r.kinect;
+  k.x = ini.num("robot", "kinect_x", k.x);
+  k.y = ini.num("robot", "kinect_y", k.y);
+  k.z = ini.positive("robot", "kinect_z", k.z);
+  k.roll = ini.num("robot", "kinect_roll", k.roll);
+  k.pitch = ini.num("robot", "kinect_pitch", k.pitch);
+  k.yaw = ini.num("robot", "kinect_yaw", k.yaw);
+
+  MotionOptions& m = sc.motion;
+  const std::string mode = ini.str("motion", "mode", "waypoints");
+  if (mode == "waypoints") {
+    m.mode = MotionOptions::Mode::Waypoints;
+    const auto wp = ini.numbers("motion", "waypoints", ini.str("motion", "waypoints", ""));
+    if (wp.size() < 4 || wp.size() % 2) ini.bad("motion", "waypoints", "expected at least two 'x y' pairs");
+    for (std::size_t i = 0; i + 1 < wp.size(); i += 2) m.waypoints.push_back({wp[i], wp[i + 1]});
+    m.closed = ini.boolean("motion", "closed", m.closed);
+    m.laps = ini.integer("motion", "laps", m.laps);
+    if (m.laps < 1) ini.bad("motion", "laps", "must be at least 1");
+  } else if (mode == "replay") {
+    m.mode = MotionOptions::Mode::Replay;
+    m.replay_encoders = resolve(ini_path, ini.str("motion", "encoders", ""));
+    m.replay_imu = resolve(ini_path, ini.str("motion", "imu", ""));
+    if (m.replay_encoders.empty()) ini.bad("motion", "encoders", "replay needs an Encoders<N>.npz path");
+    m.replay_start = {ini.num("motion", "start_x", 0), ini.num("motion", "start_y", 0)};
+  } else {
+    ini.bad("motion", "mode", "expected waypoints or replay, got '" + mode + "'");
+  }
+  m.start_yaw = ini.has("motion", "start_yaw_deg") ? ini.num("motion", "start_yaw_deg", 0) * M_PI / 180
+                                                    : std::numeric_limits<double>::quiet_NaN();
+  if (m.mode == MotionOptions::Mode::Replay && std::isnan(m.start_yaw)) m.start_yaw = 0;
+  m.max_speed = ini.positive("motion", "max_speed", m.max_speed);
+  m.max_yaw_rate = ini.positive("motion", "max_yaw_rate", m.max_yaw_rate);
+  m.max_accel = ini.positive("motion", "max_accel", m.max_accel);
+  m.max_yaw_accel = ini.positive("motion", "max_yaw_accel", m.max_yaw_accel);
+  m.corner_speed = ini.positive("motion", "corner_speed", m.corner_speed);
+  m.waypoint_tolerance = ini.positive("motion", "waypoint_tolerance", m.waypoint_tolerance);
+  m.start_pause = ini.non_negative("motion", "start_pause", m.start_pause);
+  m.end_pause = ini.non_negative("motion", "end_pause", m.end_pause);
+
+  EncoderOptions& e = sc.encoders;
+  read_clock(ini, "encoders", e.clock);
+  const std::string scale = ini.str("encoders", "scale", "");
+  if (!scale.empty()) {
+    const auto v = ini.numbers("encoders", "scale", scale);
+    if (v.size() != 4) ini.bad("encoders", "scale", "expected four factors FR FL RR RL");
+    for (int i = 0; i < 4; ++i) {
+      if (!(v[i] > 0.5 && v[i] < 1.5)) ini.bad("encoders", "scale", "factors must be in (0.5, 1.5)");
+      e.scale[i] = v[i];
+    }
+  }
+  e.scale_std = ini.non_negative("encoders", "scale_std", e.scale_std);
+  e.slip_std = ini.non_negative("encoders", "slip_std", e.slip_std);
+
+  ImuOptions& im = sc.imu;
+  read_clock(ini, "imu", im.clock);
+  im.gyro_noise = ini.non_negative("imu", "gyro_noise", im.gyro_noise);
+  im.gyro_bias = ini.non_negative("imu", "gyro_bias", im.gyro_bias);
+  im.gyro_bias_walk = ini.non_negative("imu", "gyro_bias_walk", im.gyro_bias_walk);
+  im.accel_noise = ini.non_negative("imu", "accel_noise", im.accel_noise);
+  im.accel_bias = ini.non_negative("imu", "accel_bias", im.accel_bias);
+
+  LidarOptions& l = sc.lidar;
+  read_clock(ini, "lidar", l.clock);
+  l.range_min = ini.positive("lidar", "range_min", l.range_min);
+  l.range_max = ini.positive("lidar", "range_max", l.range_max);
+  if (l.range_max <= l.range_min) ini.bad("lidar", "range_max", "must exceed range_min");
+  l.range_noise = ini.non_negative("lidar", "range_noise", l.range_noise);
+  l.dropout = ini.probability("lidar", "dropout", l.dropout);
+  l.dark_dropout = ini.probability("lidar", "dark_dropout", l.dark_dropout);
+
+  KinectOptions& kn = sc.kinect;
+  kn.enabled = ini.boolean("kinect", "enabled", kn.enabled);
+  read_clock(ini, "kinect", kn.clock);
+  kn.rgb_offset = ini.num("kinect", "rgb_offset", kn.rgb_offset);
+  if (std::abs(kn.rgb_offset) >= 0.05) ini.bad("kinect", "rgb_offset", "must be under 0.05 s so frames pair up");
+  kn.min_depth = ini.positive("kinect", "min_depth", kn.min_depth);
+  kn.max_depth = ini.positive("kinect", "max_depth", kn.max_depth);
+  if (kn.min_depth < 0.32) ini.bad("kinect", "min_depth", "must be at least 0.32 m (disparity would go negative)");
+  if (kn.max_depth <= kn.min_depth || kn.max_depth > 10) ini.bad("kinect", "max_depth", "must be in (min_depth, 10] m");
+  kn.disparity_noise = ini.non_negative("kinect", "disparity_noise", kn.disparity_noise);
+  kn.max_frames = ini.integer("kinect", "max_frames", kn.max_frames);
+  if (kn.max_frames < 0) ini.bad("kinect", "max_frames", "must not be negative");
+
+  ini.check_unused({"world", "walls", "obstacles", "ramps", "floor", "robot", "motion", "encoders", "imu", "lidar", "kinect"});
+  return sc;
+}
+
+}  // namespace slam::sim
