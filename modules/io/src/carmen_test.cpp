@@ -320,4 +320,17 @@ TEST(CarmenRealData, RadishCorrectedLogsLoad) {
   EXPECT_EQ(csail.scans.front()->getScanSize(), 361u);
   EXPECT_NEAR(csail.scans.front()->maxRange, 50.0, 1e-4) << "PARAM robot_front_laser_max 50";
   for (const auto& w : csail.warnings) EXPECT_EQ(w.find("unknown"), std::string::npos) << w;
+  // Every corrected log loads, with its FLASER count (= NEFF count).
+  std::size_t logs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string p = entry.path().string();
+    if (p.size() < 7 || p.compare(p.size() - 7, 7, ".log.gz") != 0) continue;
+    SCOPED_TRACE(p);
+    o.path = p;
+    const auto log = io::load_carmen(o);
+    EXPECT_GT(log.scans.size(), 200u);
+    EXPECT_GT(log.odometry.size(), 200u);
+    ++logs;
+  }
+  EXPECT_EQ(logs, 13u);
 }

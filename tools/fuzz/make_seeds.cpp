@@ -1,0 +1,108 @@
+// Writes small valid inputs for the fuzz targets, and libFuzzer dictionaries:
+//   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf DIR/*.dict
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "slam/io/npy.hpp"
+#include "slam/io/npz.hpp"
+
+namespace fs = std::filesystem;
+using slam::io::NpyArray;
+
+namespace {
+
+void write(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+void write(const fs::path& p, const std::vector<std::uint8_t>& bytes) {
+  write(p, std::string(bytes.begin(), bytes.end()));
+}
+
+// A hand-made .npy with any header (big-endian, Fortran order, ...).
+std::string npy(const std::string& header, const std::string& data) {
+  std::string h = header;
+  while ((10 + h.size() + 1) % 64) h += ' ';
+  h += '\n';
+  std::string out = "\x93NUMPY";
+  out += '\x01';
+  out += '\x00';
+  out += static_cast<char>(h.size() & 0xff);
+  out += static_cast<char>(h.size() >> 8);
+  return out + h + data;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_seeds DIR\n");
+    return 2;
+  }
+  const fs::path dir = argv[1];
+  for (const char* sub : {"npy", "npz", "carmen"}) fs::create_directories(dir / sub);
+
+  const std::map<std::string, NpyArray> arrays = {
+      {"f64", NpyArray::from_double({1.5, -2.0, 3.25}, {3})},
+      {"f32", NpyArray::from_float({1, 2, 3, 4, 5, 6}, {2, 3})},
+      {"i16", NpyArray::from_int16({-3, 7, 1000, 0}, {4, 1})},
+      {"scalar", NpyArray::scalar(42.0)},
+      {"empty", NpyArray::from_double({}, {0, 3})},
+  };
+  for (const auto& [name, a] : arrays) write(dir / "npy" / (name + ".npy"), slam::io::serialize_npy(a));
+  write(dir / "npy" / "fortran_be.npy",
+        npy("{'descr': '>i4', 'fortran_order': True, 'shape': (2, 3), }",
+            std::string("\0\0\0\1\0\0\0\2\0\0\0\3\0\0\0\4\0\0\0\5\0\0\0\6", 24)));
+  write(dir / "npy" / "bool.npy", npy("{'descr': '|b1', 'fortran_order': False, 'shape': (3,), }", "\1\0\1"));
+  write(dir / "npy" / "u8_3d.npy",
+        npy("{'descr': '|u1', 'fortran_order': True, 'shape': (2, 1, 2), }", std::string("\1\2\3\4", 4)));
+
+  // fuzz_npz: first byte 0 = the rest is the .npz file; 1 / 3 = the rest,
+  // split at '|', are the entries of a stored / deflated zip.
+  const fs::path tmp = dir / "npz" / "tmp.npz";
+  const auto npz_seed = [&](const std::string& name, const std::map<std::string, NpyArray>& a, bool compress) {
+    slam::io::write_npz(tmp.string(), a, compress);
+    std::ifstream in(tmp, std::ios::binary);
+    write(dir / "npz" / name, std::string(1, '\0') + std::string(std::istreambuf_iterator<char>(in), {}));
+    fs::remove(tmp);
+  };
+  npz_seed("deflate.npz", arrays, true);
+  npz_seed("stored.npz", arrays, false);
+  npz_seed("one.npz", {{"time_stamps", NpyArray::from_double({1, 2}, {2})}}, false);
+  const auto bytes = [](const NpyArray& a) {
+    const auto v = slam::io::serialize_npy(a);
+    return std::string(v.begin(), v.end());
+  };
+  write(dir / "npz" / "entries_stored", "\1" + bytes(arrays.at("f64")) + "|" + bytes(arrays.at("i16")));
+  write(dir / "npz" / "entries_deflate", "\3" + bytes(arrays.at("f32")) + "|" + bytes(arrays.at("scalar")));
+
+  // CARMEN inputs: the first byte selects options in fuzz_carmen.
+  const std::string flaser = "FLASER 4 1.0 2.5 81.91 0.0 0.5 0.25 0.1 0.5 0.25 0.1 100.1 bag 100.1\n";
+  const std::string odom = "ODOM 0.5 0.25 0.1 0.3 -0.2 0 100.0 bag 100.0\n";
+  const std::string robotlaser =
+      "ROBOTLASER1 0 -1.5 3.1 1.0 20.0 0.01 0 4 1.0 25.0 3.0 4.0 1 7.0 "
+      "0.7 0.3 0.2 0.7 0.3 0.2 0.1 0.0 0.5 0.5 0.2 100.4 host 100.4\n";
+  const std::string header =
+      "# scan params in bag: angle_min=-1.570796 angle_max=1.570797 range_max=80.00 n=180\n"
+      "# static tf base_link->laser (t, parent, child, x, y, theta): [(1.0, 'base_link', 'laser', 0.04, 0.0, 0.0)]\n";
+  write(dir / "carmen" / "derived.clf", "\0" + header + odom + flaser + odom + flaser);
+  write(dir / "carmen" / "robotlaser.clf", "\1" + robotlaser + odom);
+  write(dir / "carmen" / "radish.clf",
+        "\3PARAM robot_front_laser_max 50 nohost 0\nPARAM robot_frontlaser_offset -0.04 nohost 0\n" + odom + flaser +
+            "NEFF 12.5\nRLASER 2 1 1 0 0 0 0 0 0 100.15 bag 100.15\nTRUEPOS 1 2 3 4 5 6 1 h 1\n");
+
+  write(dir / "npy.dict",
+        "\"\\x93NUMPY\"\n\"'descr'\"\n\"'fortran_order'\"\n\"'shape'\"\n\"True\"\n\"False\"\n\"'<f8'\"\n\"'>i2'\"\n"
+        "\"'|b1'\"\n\"(\"\n\")\"\n\",\"\n\"{\"\n\"}\"\n");
+  write(dir / "carmen.dict",
+        "\"FLASER \"\n\"RLASER \"\n\"ROBOTLASER1 \"\n\"ROBOTLASER2 \"\n\"ODOM \"\n\"PARAM \"\n\"NEFF \"\n"
+        "\"robot_front_laser_max\"\n\"robot_rear_laser_max\"\n\"robot_frontlaser_offset\"\n\"# scan params\"\n"
+        "\"range_max=\"\n\"static tf\"\n\"'laser',\"\n\"nan\"\n\"inf\"\n\"-1e308\"\n\"\\x0a\"\n\" 0 \"\n\" 180 \"\n");
+  std::printf("make_seeds: wrote seeds under %s\n", dir.string().c_str());
+  return 0;
+}
