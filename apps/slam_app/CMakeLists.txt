@@ -3,9 +3,10 @@ add_library(slam_app_lib STATIC
   app_config.cpp
   progress.cpp
   pipeline.cpp
+  texture_stage.cpp
 )
 target_include_directories(slam_app_lib PUBLIC .)
-target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry mrpt::config Threads::Threads)
+target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture mrpt::config Threads::Threads)
 slam_warnings(slam_app_lib)
 
 add_executable(slam_app main.cpp)
@@ -13,3 +14,4 @@ target_link_libraries(slam_app PRIVATE slam_app_lib)
 slam_warnings(slam_app)
 
 slam_test(slam_app_options_test SOURCES option_table_test.cpp LIBS slam_app_lib)
+slam_test(slam_app_texture_stage_test SOURCES texture_stage_test.cpp LIBS slam_app_lib)

@@ -4,6 +4,7 @@
 #include "option_table.hpp"
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "texture_stage.hpp"
 
 namespace slam::app {
 
@@ -37,6 +38,7 @@ struct AppConfig {
   odometry::OdometryOptions odometry;
   odometry::MotionNoise motion_noise;
   OutputOptions output;
+  TextureStageOptions texture;
   bool quiet = false;
 
   /// Every ini key, bound to the fields above with its help text.

@@ -14,6 +14,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
+#include "texture_stage.hpp"
 
 namespace slam::app {
 
@@ -40,6 +41,7 @@ io::SensorLog load_log(const AppConfig& c) {
     o.imu = c.input.use_imu;
     o.lidar = c.input.use_lidar;
     o.camera = c.input.use_camera;
+    o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
     o.lidar_x = c.robot.lidar_x;
     o.lidar_y = c.robot.lidar_y;
     o.lidar_z = c.robot.lidar_z;
@@ -171,6 +173,14 @@ void Pipeline::run() {
     io::write_color_png(dir + "path.png", img);
   }
   stages.field("outputs_s", seconds_since(t0));
+
+  // Texture: needs the final trajectory. Given the occupancy map's GeoRef (nullptr: none yet), the
+  // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
+  TextureStageResult texture;
+  if (c.input.use_camera) {
+    texture = run_texture_stage(c.texture, log, estimate, nullptr, c.output.dir, c.quiet);
+    stages.field("texture_s", texture.seconds);
+  }
   stages.end_object();
 
   const auto& end = estimate.back().pose;
@@ -195,6 +205,7 @@ void Pipeline::run() {
   for (const auto& w : log.warnings) j.value(w);
   j.end_array();
   j.raw("stages", stages.str());
+  if (c.input.use_camera) j.raw("texture", texture.summary_json);
   j.field("total_s", seconds_since(t_start));
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();

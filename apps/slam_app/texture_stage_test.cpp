@@ -1,0 +1,118 @@
+#include "texture_stage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "slam/io/error.hpp"
+#include "slam/io/images.hpp"
+#include "slam/io/tum.hpp"
+#include "slam/texture/kinect_model.hpp"
+#include "test_support.hpp"
+
+namespace slam::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A grey floor with one bright stripe, seen straight down from the Kinect's
+// nominal pose: enough to check the stage end to end (the texture module's
+// own tests check the geometry and colours in detail).
+io::SensorLog synthetic_log(const std::string& dir, int n) {
+  const texture::KinectModel k;
+  io::SensorLog log;
+  log.source = dir;
+  const auto cam = k.optical_in_body();
+  for (int f = 0; f < n; ++f) {
+    io::DepthImage16 d;
+    io::ColorImage c;
+    d.width = c.width = k.width;
+    d.height = c.height = k.height;
+    d.pixels.assign(static_cast<std::size_t>(k.width) * k.height, 2047);
+    c.rgb.assign(d.pixels.size() * 3, 128);
+    const auto& rot = cam.getRotationMatrix();
+    for (int j = 0; j < k.height; ++j)
+      for (int i = 0; i < k.width; ++i) {
+        const double ox = (i - k.cx) / k.fx, oy = (j - k.cy) / k.fy;
+        const double dz = rot(2, 0) * ox + rot(2, 1) * oy + rot(2, 2);
+        if (dz >= 0) continue;
+        const double depth = -cam.z() / dz;
+        if (depth > 4.0) continue;
+        d.pixels[static_cast<std::size_t>(j) * k.width + i] =
+            static_cast<std::uint16_t>(std::round(texture::KinectModel::disparity_of_depth(depth)));
+      }
+    io::RgbdFrame fr;
+    fr.t = 100.0 + f;
+    fr.disparity_path = dir + "/d" + std::to_string(f) + ".png";
+    io::write_depth_png(fr.disparity_path, d);
+    if (f != 1) {  // frame 1 has no RGB partner
+      fr.rgb_t = fr.t + 0.01;
+      fr.rgb_path = dir + "/c" + std::to_string(f) + ".png";
+      io::write_color_png(fr.rgb_path, c);
+    }
+    log.rgbd.push_back(fr);
+  }
+  return log;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(TextureStage, WritesTextureAndCountsFrames) {
+  const auto dir = slam::test::temp_dir("texture_stage");
+  const auto log = synthetic_log(dir, 4);
+  std::vector<odometry::TimedPose> estimate = {{99.0, mrpt::poses::CPose2D(0, 0, 0)},
+                                               {102.5, mrpt::poses::CPose2D(1.0, 0, 0)}};
+  TextureStageOptions o;
+  const auto r = run_texture_stage(o, log, estimate, nullptr, dir, true);
+  EXPECT_NE(r.summary_json.find("\"unpaired_frames\":1"), std::string::npos) << r.summary_json;
+  EXPECT_NE(r.summary_json.find("\"frames_outside_trajectory\":1"), std::string::npos) << r.summary_json;
+  EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
+  for (const char* f : {"texture.png", "texture.yaml", "texture_path.png"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  EXPECT_FALSE(fs::exists(dir + "/cloud.pcd"));  // export_3d is off by default
+  const auto yaml = read(dir + "/texture.yaml");
+  EXPECT_NE(yaml.find("image: texture.png"), std::string::npos);
+  EXPECT_NE(yaml.find("resolution: 0.050000"), std::string::npos);
+  const auto img = io::read_color_png(dir + "/texture.png");
+  std::size_t grey = 0;
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) grey += img.rgb[p] == 128 && img.rgb[p + 2] == 128;
+  EXPECT_GT(grey, 500u);
+}
+
+TEST(TextureStage, OccupancyGridAndTumTrajectoryAreUsed) {
+  const auto dir = slam::test::temp_dir("texture_stage");
+  const auto log = synthetic_log(dir, 3);
+  io::write_tum(dir + "/truth.tum", {{90.0, mrpt::poses::CPose3D()}, {110.0, mrpt::poses::CPose3D(2, 0, 0, 0, 0, 0)}});
+  TextureStageOptions o;
+  o.trajectory = dir + "/truth.tum";
+  o.export_3d = true;
+  io::GeoRef grid;
+  grid.resolution = 0.1;
+  grid.origin_x = -1;
+  grid.origin_y = -3;
+  grid.width = 80;
+  grid.height = 60;
+  const auto r = run_texture_stage(o, log, {}, &grid, dir, true);
+  EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
+  EXPECT_NE(r.summary_json.find("\"from_occupancy_map\":true"), std::string::npos) << r.summary_json;
+  const auto img = io::read_color_png(dir + "/texture.png");
+  EXPECT_EQ(img.width, 80);
+  EXPECT_EQ(img.height, 60);
+  for (const char* f : {"floor.pcd", "cloud.pcd", "map.bt", "map_color.ot"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+}
+
+TEST(TextureStage, MissingTrajectoryFileIsAnInputError) {
+  const auto dir = slam::test::temp_dir("texture_stage");
+  TextureStageOptions o;
+  o.trajectory = dir + "/absent.tum";
+  EXPECT_THROW(run_texture_stage(o, io::SensorLog{}, {}, nullptr, dir, true), io::InputError);
+}
+
+}  // namespace
+}  // namespace slam::app
