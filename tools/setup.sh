@@ -15,7 +15,7 @@ packages=(
 # clang for the fuzz targets (--with-fuzz).
 for arg in "$@"; do
   case "$arg" in
-    --with-baseline) packages+=(mrpt-apps) ;;
+    --with-baseline) packages+=(mrpt-apps mrpt-common time bc) ;;
     --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *) echo "setup.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
