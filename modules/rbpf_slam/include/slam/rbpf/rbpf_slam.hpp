@@ -1,0 +1,95 @@
+#pragma once
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPosePDFParticles.h>
+
+#include <memory>
+#include <vector>
+
+#include "slam/odometry/motion_model.hpp"
+#include "slam/odometry/wheel_odometry.hpp"
+#include "slam/rbpf/grid_map.hpp"
+#include "slam/rbpf/options.hpp"
+#include "slam/rbpf/scan_geometry.hpp"
+#include "slam/rbpf/scan_matcher.hpp"
+
+namespace slam::rbpf {
+
+/// One lidar stamp: the odometry pose at the scan stamp and the scan.
+struct ScanInput {
+  double t = 0;
+  mrpt::poses::CPose2D odometry;
+  mrpt::obs::CObservation2DRangeScan::ConstPtr scan;
+};
+
+struct StageSeconds {
+  double predict = 0, match = 0, weight = 0, resample = 0, map_update = 0;
+};
+
+struct FilterStats {
+  std::size_t scans = 0;    ///< scans processed
+  std::size_t updates = 0;  ///< filter updates (scans after enough motion, plus the first)
+  std::vector<double> ess;  ///< effective sample size after each update's weighting
+  std::vector<std::size_t> resample_scans;  ///< scan indices where the particles were resampled
+  StageSeconds seconds;
+};
+
+/// Rao-Blackwellised particle filter SLAM (GMapping-style): each particle is
+/// a pose, a log-weight and its own copy-on-write map. Between updates the
+/// particles follow odometry; at an update each particle scan-matches against
+/// its own map, samples from a Gaussian fitted to the local score surface
+/// (improved proposal), is weighted by that surface's normaliser, the set is
+/// resampled when the ESS drops, and every particle's map integrates the scan.
+/// Results do not depend on the thread count.
+class RbpfSlam {
+ public:
+  RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& noise);
+
+  /// Processes one lidar stamp (stamps in increasing order).
+  void process(const ScanInput& input);
+
+  std::size_t particle_count() const { return particles_.size(); }
+  std::size_t best_particle() const;
+  const GridMap& best_map() const;
+  /// The best particle's trajectory at every lidar stamp processed so far.
+  std::vector<odometry::TimedPose> best_trajectory() const;
+  /// The estimate as known at each stamp (best particle or weighted mean, per options).
+  const std::vector<odometry::TimedPose>& online_trajectory() const { return online_; }
+  std::vector<mrpt::poses::CPose2D> particle_poses() const;
+  /// The particle set as an MRPT pose PDF (poses and log-weights).
+  mrpt::poses::CPosePDFParticles particles() const;
+  const FilterStats& stats() const { return stats_; }
+  const RbpfOptions& options() const { return options_; }
+
+ private:
+  struct PathNode {
+    std::size_t scan;
+    mrpt::poses::CPose2D pose;
+    std::shared_ptr<const PathNode> parent;
+  };
+  struct Particle {
+    mrpt::poses::CPose2D pose;
+    double log_weight = 0;
+    GridMap map;  // unused in single_map mode
+    std::shared_ptr<const PathNode> path;
+  };
+
+  void initialise(const ScanInput& input, const ScanGeometry& scan);
+  void update(const ScanGeometry& scan, const mrpt::poses::CPose2D& motion);
+  void record_online(double t);
+
+  RbpfOptions options_;
+  odometry::MotionNoise noise_;
+  ScanMatcher matcher_;
+  int threads_;
+  std::vector<Particle> particles_;
+  GridMap shared_map_;  // single_map mode
+  std::vector<double> stamps_;
+  std::vector<mrpt::poses::CPose2D> odometry_;
+  mrpt::poses::CPose2D odometry_at_update_;
+  std::vector<odometry::TimedPose> online_;
+  FilterStats stats_;
+};
+
+}  // namespace slam::rbpf

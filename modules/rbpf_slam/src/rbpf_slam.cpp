@@ -1,0 +1,217 @@
+#include "slam/rbpf/rbpf_slam.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "parallel.hpp"
+#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf/resampling.hpp"
+
+namespace slam::rbpf {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void check(const RbpfOptions& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("[slam] " + what); };
+  if (o.particles < 1) bad("particles must be >= 1");
+  if (!(o.map.resolution > 0)) bad("map resolution must be > 0");
+  if (!(o.temperature > 0)) bad("temperature must be > 0");
+  if (!(o.map.max_logodds > 0) || !(o.map.min_logodds < 0)) bad("max_logodds must be > 0 and min_logodds < 0");
+  if (o.map.max_logodds * GridMap::kScale > 32000 || o.map.min_logodds * GridMap::kScale < -32000)
+    bad("log-odds clamps must lie within +-320");
+  if (o.match.theta_step < 0 || o.match.search_theta < 0 || o.match.search_xy < 0) bad("search windows must be >= 0");
+  if (o.online_estimate != "best" && o.online_estimate != "mean") bad("online_estimate must be best or mean");
+  resampling_method(o.resampling);
+}
+
+}  // namespace
+
+RbpfSlam::RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& noise)
+    : options_(options),
+      noise_(noise),
+      matcher_(options.match, options.map),
+      threads_(options.threads > 0 ? options.threads
+                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      shared_map_(options.map.resolution) {
+  check(options_);
+}
+
+void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
+  GridMap first(options_.map.resolution);
+  insert_scan(first, scan, in.odometry, options_.map);
+  const auto node = std::make_shared<const PathNode>(PathNode{0, in.odometry, nullptr});
+  particles_.assign(static_cast<std::size_t>(options_.particles),
+                    Particle{in.odometry, 0.0, options_.single_map ? GridMap(options_.map.resolution) : first, node});
+  if (options_.single_map) shared_map_ = first;
+  odometry_at_update_ = in.odometry;
+  stats_.updates = 1;
+}
+
+void RbpfSlam::process(const ScanInput& in) {
+  if (!in.scan) throw std::invalid_argument("RbpfSlam::process: scan is null");
+  if (!stamps_.empty() && in.t < stamps_.back())
+    throw std::invalid_argument("RbpfSlam::process: scan stamps must not run backwards");
+  const ScanGeometry scan = make_scan_geometry(*in.scan, options_.map, options_.match);
+  if (particles_.empty()) {
+    stamps_.push_back(in.t);
+    odometry_.push_back(in.odometry);
+    initialise(in, scan);
+  } else {
+    // Pure odometry between updates.
+    auto t0 = Clock::now();
+    const mrpt::poses::CPose2D step = in.odometry - odometry_.back();
+    for (auto& p : particles_) p.pose = p.pose + step;
+    stamps_.push_back(in.t);
+    odometry_.push_back(in.odometry);
+    const mrpt::poses::CPose2D motion = in.odometry - odometry_at_update_;
+    stats_.seconds.predict += since(t0);
+    if (std::hypot(motion.x(), motion.y()) >= options_.update_distance ||
+        std::abs(motion.phi()) >= options_.update_angle)
+      update(scan, motion);
+  }
+  ++stats_.scans;
+  record_online(in.t);
+}
+
+void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& motion) {
+  const std::size_t scan_index = stamps_.size() - 1;
+  const std::uint64_t update_index = stats_.updates;
+  // Motion prior around the odometry prediction; the same growth law as
+  // odometry::MotionNoise::sample, floored so the prior never degenerates.
+  const double dist = std::hypot(motion.x(), motion.y()), rot = std::abs(motion.phi());
+  const double res = options_.map.resolution;
+  const double sigma_xy = std::max({noise_.xy_min, noise_.xy_per_m * dist + noise_.xy_per_rad * rot, res / 4});
+  const double sigma_th = std::max({noise_.theta_min, noise_.theta_per_rad * rot + noise_.theta_per_m * dist, 1e-3});
+
+  // Scan-matched proposal and weights, one independent random stream per particle.
+  auto t0 = Clock::now();
+  const auto& points = scan.match_points;
+  parallel_for(particles_.size(), threads_, [&](std::size_t i) {
+    Particle& p = particles_[i];
+    std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
+    const GridMap& map = options_.single_map ? shared_map_ : p.map;
+    if (points.empty()) return;  // nothing to match: odometry only
+    if (options_.improved_proposal) {
+      // The proposal uses the full likelihood; only the weights are tempered.
+      const MatchResult m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0);
+      p.pose = ScanMatcher::sample(m, rng);
+      p.log_weight += m.log_normalizer / options_.temperature;
+    } else {
+      // Source report: noisy prediction, then the best offset of the correlation grid, weighted by its score.
+      std::normal_distribution<double> n01(0.0, 1.0);
+      const mrpt::poses::CPose2D noisy(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
+                                       p.pose.phi() + sigma_th * n01(rng));
+      const MatchResult m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0);
+      p.pose = m.best;
+      p.log_weight += m.best_log_likelihood / options_.temperature;
+    }
+  });
+  stats_.seconds.match += since(t0);
+
+  t0 = Clock::now();
+  std::vector<double> logw(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) logw[i] = particles_[i].log_weight;
+  const double top = *std::max_element(logw.begin(), logw.end());
+  for (std::size_t i = 0; i < particles_.size(); ++i) particles_[i].log_weight -= top;  // keep them bounded
+  const auto w = normalized_weights(logw);
+  const double ess = effective_sample_size(w);
+  stats_.ess.push_back(ess);
+  stats_.seconds.weight += since(t0);
+
+  t0 = Clock::now();
+  if (particles_.size() > 1 && ess < options_.resample_threshold * static_cast<double>(particles_.size())) {
+    std::mt19937_64 rng(stream_seed(options_.seed, update_index, ~0ULL));
+    const auto parents = resample(w, particles_.size(), resampling_method(options_.resampling), rng);
+    std::vector<Particle> next;
+    next.reserve(parents.size());
+    for (std::size_t k : parents) {
+      next.push_back(particles_[k]);  // copies the tile-pointer table only
+      next.back().log_weight = 0;
+    }
+    particles_ = std::move(next);
+    stats_.resample_scans.push_back(scan_index);
+  }
+  stats_.seconds.resample += since(t0);
+
+  t0 = Clock::now();
+  if (options_.single_map) {
+    insert_scan(shared_map_, scan, particles_[best_particle()].pose, options_.map);
+  } else {
+    parallel_for(particles_.size(), threads_,
+                 [&](std::size_t i) { insert_scan(particles_[i].map, scan, particles_[i].pose, options_.map); });
+  }
+  for (auto& p : particles_) p.path = std::make_shared<const PathNode>(PathNode{scan_index, p.pose, p.path});
+  stats_.seconds.map_update += since(t0);
+  odometry_at_update_ = odometry_.back();
+  ++stats_.updates;
+}
+
+void RbpfSlam::record_online(double t) {
+  if (options_.online_estimate == "best") {
+    online_.push_back({t, particles_[best_particle()].pose});
+    return;
+  }
+  std::vector<double> logw(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) logw[i] = particles_[i].log_weight;
+  const auto w = normalized_weights(logw);
+  double x = 0, y = 0, c = 0, s = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const auto& p = particles_[i].pose;
+    x += w[i] * p.x();
+    y += w[i] * p.y();
+    c += w[i] * std::cos(p.phi());
+    s += w[i] * std::sin(p.phi());
+  }
+  online_.push_back({t, mrpt::poses::CPose2D(x, y, std::atan2(s, c))});
+}
+
+std::size_t RbpfSlam::best_particle() const {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < particles_.size(); ++i)
+    if (particles_[i].log_weight > particles_[best].log_weight) best = i;
+  return best;
+}
+
+const GridMap& RbpfSlam::best_map() const {
+  if (options_.single_map || particles_.empty()) return shared_map_;
+  return particles_[best_particle()].map;
+}
+
+std::vector<odometry::TimedPose> RbpfSlam::best_trajectory() const {
+  std::vector<odometry::TimedPose> out;
+  if (particles_.empty()) return out;
+  std::vector<const PathNode*> nodes;
+  for (const PathNode* n = particles_[best_particle()].path.get(); n; n = n->parent.get()) nodes.push_back(n);
+  std::reverse(nodes.begin(), nodes.end());
+  out.reserve(stamps_.size());
+  std::size_t k = 0;
+  for (std::size_t s = 0; s < stamps_.size(); ++s) {
+    while (k + 1 < nodes.size() && nodes[k + 1]->scan <= s) ++k;
+    const PathNode& n = *nodes[k];
+    out.push_back({stamps_[s], n.pose + (odometry_[s] - odometry_[n.scan])});
+  }
+  return out;
+}
+
+std::vector<mrpt::poses::CPose2D> RbpfSlam::particle_poses() const {
+  std::vector<mrpt::poses::CPose2D> out;
+  out.reserve(particles_.size());
+  for (const auto& p : particles_) out.push_back(p.pose);
+  return out;
+}
+
+mrpt::poses::CPosePDFParticles RbpfSlam::particles() const {
+  mrpt::poses::CPosePDFParticles pdf(std::max<std::size_t>(1, particles_.size()));
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    pdf.m_particles[i].d = particles_[i].pose.asTPose();
+    pdf.m_particles[i].log_w = particles_[i].log_weight;
+  }
+  return pdf;
+}
+
+}  // namespace slam::rbpf

@@ -1,0 +1,164 @@
+#include "slam/rbpf/rbpf_slam.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "synthetic_world.hpp"
+
+namespace slam::rbpf {
+namespace {
+
+using mrpt::poses::CPose2D;
+
+struct Run {
+  std::vector<CPose2D> truth, odometry, estimate;
+  FilterStats stats;
+};
+
+// Feeds a path through the filter with odometry = corrupt(truth).
+template <typename Corrupt>
+Run run_filter(const RbpfOptions& o, const odometry::MotionNoise& noise, const std::vector<CPose2D>& truth,
+               Corrupt corrupt) {
+  const auto world = test::synthetic_room();
+  RbpfSlam slam(o, noise);
+  Run r;
+  r.truth = truth;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    r.odometry.push_back(corrupt(k, truth[k], r.odometry));
+    slam.process({0.1 * static_cast<double>(k), r.odometry.back(), test::synthetic_scan(world, truth[k])});
+  }
+  for (const auto& p : slam.best_trajectory()) r.estimate.push_back(p.pose);
+  r.stats = slam.stats();
+  return r;
+}
+
+double rmse(const std::vector<CPose2D>& a, const std::vector<CPose2D>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += std::pow(a[i].x() - b[i].x(), 2) + std::pow(a[i].y() - b[i].y(), 2);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+RbpfOptions small_options() {
+  RbpfOptions o;
+  o.particles = 10;
+  o.threads = 2;
+  return o;
+}
+
+// Odometry with per-step noise and a heading bias: dead reckoning drifts by decimetres over the loop.
+auto drifting_odometry(unsigned seed) {
+  return [rng = std::mt19937_64(seed), prev_truth = CPose2D()](std::size_t k, const CPose2D& truth,
+                                                               const std::vector<CPose2D>& odo) mutable {
+    if (k == 0) {
+      prev_truth = truth;
+      return truth;
+    }
+    const CPose2D step = truth - prev_truth;
+    prev_truth = truth;
+    std::normal_distribution<double> n(0.0, 1.0);
+    const double d = std::hypot(step.x(), step.y());
+    const CPose2D noisy(step.x() * 1.02 + 0.01 * d * n(rng), step.y() + 0.01 * d * n(rng),
+                        step.phi() * 1.01 + 0.02 * d + 0.005 * d * n(rng));
+    return odo.back() + noisy;
+  };
+}
+
+TEST(RbpfSlam, RecoversAKnownOdometryOffset) {
+  // A straight leg; from scan 40 on, odometry carries a jump of (6 cm, -4 cm, 0.03 rad).
+  auto truth = test::loop_path();
+  truth.resize(120);
+  const CPose2D offset(0.06, -0.04, 0.03);
+  odometry::MotionNoise noise;
+  noise.xy_per_m = noise.theta_per_m = 0.3;  // a noise model that admits such a slip
+  const auto r = run_filter(small_options(), noise, truth, [&](std::size_t k, const CPose2D& t, const auto&) {
+    return k >= 40 ? t + offset : t;
+  });
+  const CPose2D end_error = r.estimate.back() - r.truth.back();
+  const CPose2D odo_error = r.odometry.back() - r.truth.back();
+  EXPECT_GT(std::hypot(odo_error.x(), odo_error.y()), 0.06);
+  EXPECT_LT(std::hypot(end_error.x(), end_error.y()), 0.02) << end_error;
+  EXPECT_LT(std::abs(end_error.phi()), 0.01) << end_error;
+}
+
+TEST(RbpfSlam, SmallLoopBeatsDeadReckoningTenfold) {
+  auto truth = test::loop_path();
+  RbpfOptions o = small_options();
+  o.particles = 20;
+  const auto r = run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(7));
+  const double dr = rmse(r.odometry, r.truth), slam = rmse(r.estimate, r.truth);
+  if (std::getenv("RBPF_DEBUG"))
+    for (std::size_t i = 0; i < r.truth.size(); i += 20) std::cerr << i << " " << (r.estimate[i] - r.truth[i]) << " odo " << (r.odometry[i] - r.truth[i]) << "\n";
+  EXPECT_GT(dr, 0.2);
+  EXPECT_LT(slam * 10, dr) << "slam " << slam << " m, dead reckoning " << dr << " m";
+  EXPECT_LT(slam, 0.05);
+  EXPECT_EQ(r.stats.ess.size() + 1, r.stats.updates);
+}
+
+TEST(RbpfSlam, SameSeedSameTrajectoryAnyThreadCount) {
+  auto truth = test::loop_path();
+  truth.resize(200);
+  std::vector<std::vector<CPose2D>> runs;
+  for (int threads : {1, 2, 4, 2}) {
+    RbpfOptions o = small_options();
+    o.threads = threads;
+    o.resample_threshold = 0.9;  // exercise resampling too
+    runs.push_back(run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(3)).estimate);
+  }
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    ASSERT_EQ(runs[k].size(), runs[0].size());
+    for (std::size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[k][i].x(), runs[0][i].x());  // bit-identical, not just close
+      EXPECT_EQ(runs[k][i].y(), runs[0][i].y());
+      EXPECT_EQ(runs[k][i].phi(), runs[0][i].phi());
+    }
+  }
+  RbpfOptions other = small_options();
+  other.seed = 99;
+  const auto different = run_filter(other, odometry::MotionNoise{}, truth, drifting_odometry(3)).estimate;
+  bool any_difference = false;
+  for (std::size_t i = 0; i < different.size(); ++i) any_difference |= different[i].x() != runs[0][i].x();
+  EXPECT_TRUE(any_difference);
+}
+
+TEST(RbpfSlam, UpdatesOnlyAfterEnoughMotionButReportsEveryStamp) {
+  auto truth = test::loop_path(0.02);
+  truth.resize(101);  // 2 m straight
+  RbpfOptions o = small_options();
+  o.update_distance = 0.2;
+  o.update_angle = 10;
+  const auto r = run_filter(o, odometry::MotionNoise{}, truth, [](std::size_t, const CPose2D& t, const auto&) { return t; });
+  EXPECT_EQ(r.estimate.size(), truth.size());
+  EXPECT_NEAR(static_cast<double>(r.stats.updates), 11.0, 1.0);
+}
+
+TEST(RbpfSlam, SingleMapModeRunsAndExposesParticles) {
+  auto truth = test::loop_path();
+  truth.resize(150);
+  RbpfOptions o = small_options();
+  o.single_map = true;
+  const auto world = test::synthetic_room();
+  RbpfSlam slam(o, odometry::MotionNoise{});
+  for (std::size_t k = 0; k < truth.size(); ++k) slam.process({0.1 * k, truth[k], test::synthetic_scan(world, truth[k])});
+  const auto pdf = slam.particles();
+  EXPECT_EQ(pdf.size(), 10u);
+  EXPECT_NEAR(pdf.getMeanVal().x(), truth.back().x(), 0.05);
+  EXPECT_GT(slam.best_map().allocated_tiles(), 10u);
+}
+
+TEST(RbpfSlam, RejectsBadOptionsAndInput) {
+  RbpfOptions o;
+  o.particles = 0;
+  EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
+  o = RbpfOptions{};
+  o.resampling = "bogus";
+  EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
+  RbpfSlam slam(RbpfOptions{}, odometry::MotionNoise{});
+  EXPECT_THROW(slam.process({0, CPose2D(), nullptr}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slam::rbpf
