@@ -2,3 +2,4 @@
 add_subdirectory(slam_eval)
 add_subdirectory(log2rawlog)
 add_subdirectory(slam_sim)
+add_subdirectory(bench_texture)

@@ -1,6 +1,7 @@
 #include "slam/texture/floor_filter.hpp"
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -36,6 +37,13 @@ FloorPlane fit_plane(const std::vector<ColorPoint>& body, const FloorOptions& o)
   for (const auto& p : body)
     if (std::abs(p.z) < o.band && (k++ % step) == 0) band->push_back(pcl::PointXYZ(p.x, p.y, p.z));
 
+  // RANSAC reports degenerate samples ("too similar or collinear") as errors on
+  // stderr, hundreds per run; they are normal here, so PCL is told to be quiet.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   pcl::SACSegmentation<pcl::PointXYZ> seg;  // fixed seed (random = false): deterministic
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
