@@ -45,6 +45,7 @@ io::SensorLog load_log(const AppConfig& c) {
     o.lidar_x = c.robot.lidar_x;
     o.lidar_y = c.robot.lidar_y;
     o.lidar_z = c.robot.lidar_z;
+    o.lidar_yaw = c.robot.lidar_yaw;
     return io::load_ece276a(o);
   }
   if (c.input.format == "carmen") {
@@ -155,6 +156,13 @@ void Pipeline::run() {
   }
   stages.field("odometry_s", seconds_since(t0));
   std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
+  SlamStageResult slam;
+  const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();
+  if (run_slam) {
+    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
+    estimate = slam.trajectory;
+    stages.field("slam_s", slam.seconds);
+  }
 
   // Outputs.
   t0 = Clock::now();
@@ -178,7 +186,7 @@ void Pipeline::run() {
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
   TextureStageResult texture;
   if (c.input.use_camera) {
-    texture = run_texture_stage(c.texture, log, estimate, nullptr, c.output.dir, c.quiet);
+    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, c.output.dir, c.quiet);
     stages.field("texture_s", texture.seconds);
   }
   stages.end_object();
@@ -206,6 +214,7 @@ void Pipeline::run() {
   j.end_array();
   j.raw("stages", stages.str());
   if (c.input.use_camera) j.raw("texture", texture.summary_json);
+  if (run_slam) j.raw("slam", slam.summary_json);
   j.field("total_s", seconds_since(t_start));
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();

@@ -122,7 +122,7 @@ void load_hokuyo(const std::string& path, const Ece276aOptions& o, SensorLog& lo
     scan->rightToLeft = true;
     scan->maxRange = static_cast<float>(range_max);
     scan->sensorPose = mrpt::poses::CPose3D(o.lidar_x, o.lidar_y, o.lidar_z,
-                                            angle_min + aperture / 2, 0, 0);  // centre beam direction
+                                            o.lidar_yaw + angle_min + aperture / 2, 0, 0);  // centre beam
     scan->resizeScan(beams);
     for (std::size_t b = 0; b < beams; ++b) {
       const double v = ranges[b * k + j];

@@ -14,8 +14,8 @@ struct Ece276aOptions {
   bool lidar = true;     ///< read Hokuyo<N>.npz
   bool camera = false;   ///< read Kinect<N>.npz and index dataRGBD/ PNGs
   double rgb_pair_tolerance = 0.05;  ///< s; farther RGB frames leave a frame unpaired
-  /// Hokuyo pose on the robot body (x forward, y left), metres.
-  double lidar_x = 0.0, lidar_y = 0.0, lidar_z = 0.0;
+  /// Hokuyo pose on the robot body (x forward, y left, z up), metres; yaw, rad.
+  double lidar_x = 0.0, lidar_y = 0.0, lidar_z = 0.0, lidar_yaw = 0.0;
 };
 
 /// Loads one ECE276A data set. Throws InputError naming the file (and key)
