@@ -1,0 +1,40 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "option_table.hpp"
+#include "slam/io/map_image.hpp"
+#include "slam/io/sensor_log.hpp"
+#include "slam/odometry/motion_model.hpp"
+#include "slam/odometry/wheel_odometry.hpp"
+#include "slam/rbpf/options.hpp"
+
+namespace slam::app {
+
+/// [slam]: the Rao-Blackwellised particle filter over the lidar scans.
+struct SlamStageOptions {
+  bool enabled = true;       ///< false: the estimate stays dead reckoning
+  int seed = 1;              ///< copied into filter.seed (the option table binds ints)
+  int snapshot_every = 0;    ///< write snapshots/snapshot_<scan>.png every this many scans; 0 = off
+  rbpf::RbpfOptions filter;  ///< every filter knob, with its defaults
+};
+
+void bind_slam_options(OptionTable& table, SlamStageOptions& o);
+
+struct SlamStageResult {
+  std::vector<odometry::TimedPose> trajectory;  ///< final best particle at every lidar stamp processed
+  std::string summary_json;                     ///< a JSON object for summary.json's "slam" field
+  io::GeoRef map_geo;                           ///< where map.png / map.pgm lie in the world
+  double seconds = 0;
+};
+
+/// Runs the filter over every scan (odometry_at_scans[i] is the odometry pose
+/// at scan i), stopping early on SIGINT, and writes into `dir`: map.png (map,
+/// estimated path in red, dead reckoning in blue), map.pgm + map.yaml
+/// (map_server), map.gridmap (MRPT COccupancyGridMap2D, gz), trajectory_online.tum
+/// and, when enabled, snapshots/.
+SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
+                               const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
+                               const std::string& dir, bool quiet);
+
+}  // namespace slam::app
