@@ -45,6 +45,7 @@ OptionTable AppConfig::table() {
   t.describe_section("output", "Where results go.");
   t.add_path("output", "dir", &output.dir, "Output folder (created; --out overrides).");
   bind_texture_options(t, texture);
+  bind_slam_options(t, slam);
   return t;
 }
 

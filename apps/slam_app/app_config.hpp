@@ -4,6 +4,7 @@
 #include "option_table.hpp"
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "slam_stage.hpp"
 #include "texture_stage.hpp"
 
 namespace slam::app {
@@ -39,6 +40,7 @@ struct AppConfig {
   odometry::MotionNoise motion_noise;
   OutputOptions output;
   TextureStageOptions texture;
+  SlamStageOptions slam;
   bool quiet = false;
 
   /// Every ini key, bound to the fields above with its help text.
