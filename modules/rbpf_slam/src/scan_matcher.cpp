@@ -42,21 +42,40 @@ void accumulate_window(const GridMap& map, int cx, int cy, int w, int* acc) {
 
 // Evidence max(0, L) at cell centres, optionally 3x3 binomial-blurred, bilinearly
 // interpolated at (u, w) in cell units, with its gradient per cell.
-double evidence(const GridMap& map, int cx, int cy, bool blur) {
-  if (!blur) return std::max<int>(0, map.at(cx, cy));
-  double sum = 0;
-  static constexpr double k[3] = {1, 2, 1};
-  for (int j = -1; j <= 1; ++j)
-    for (int i = -1; i <= 1; ++i) sum += k[i + 1] * k[j + 1] * std::max<int>(0, map.at(cx + i, cy + j));
-  return sum / 16.0;
-}
-
 void interpolate(const GridMap& map, double u, double w, bool blur, double* value, double* du, double* dw) {
   const double x = u - 0.5, y = w - 0.5;
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   const double fx = x - x0, fy = y - y0;
-  const double b00 = evidence(map, x0, y0, blur), b10 = evidence(map, x0 + 1, y0, blur);
-  const double b01 = evidence(map, x0, y0 + 1, blur), b11 = evidence(map, x0 + 1, y0 + 1, blur);
+  double b00, b10, b01, b11;
+  if (blur) {
+    // One 4x4 read gives the four blurred corners.
+    int raw[4][4];
+    for (int j = 0; j < 4; ++j) {
+      const int cy = y0 - 1 + j;
+      const GridMap::Tile* t = map.tile((x0 - 1) >> GridMap::kTileBits, cy >> GridMap::kTileBits);
+      if (t && ((x0 - 1) >> GridMap::kTileBits) == ((x0 + 2) >> GridMap::kTileBits)) {
+        const std::int16_t* row = t->data() + ((cy & (GridMap::kTileSize - 1)) << GridMap::kTileBits) +
+                                  ((x0 - 1) & (GridMap::kTileSize - 1));
+        for (int i = 0; i < 4; ++i) raw[j][i] = std::max<int>(0, row[i]);
+      } else {
+        for (int i = 0; i < 4; ++i) raw[j][i] = std::max<int>(0, map.at(x0 - 1 + i, cy));
+      }
+    }
+    auto blurred = [&](int i, int j) {  // centre raw[j][i], 1 <= i, j <= 2
+      return (raw[j - 1][i - 1] + 2.0 * raw[j - 1][i] + raw[j - 1][i + 1] + 2.0 * raw[j][i - 1] + 4.0 * raw[j][i] +
+              2.0 * raw[j][i + 1] + raw[j + 1][i - 1] + 2.0 * raw[j + 1][i] + raw[j + 1][i + 1]) /
+             16.0;
+    };
+    b00 = blurred(1, 1);
+    b10 = blurred(2, 1);
+    b01 = blurred(1, 2);
+    b11 = blurred(2, 2);
+  } else {
+    b00 = std::max<int>(0, map.at(x0, y0));
+    b10 = std::max<int>(0, map.at(x0 + 1, y0));
+    b01 = std::max<int>(0, map.at(x0, y0 + 1));
+    b11 = std::max<int>(0, map.at(x0 + 1, y0 + 1));
+  }
   *value = (1 - fy) * ((1 - fx) * b00 + fx * b10) + fy * ((1 - fx) * b01 + fx * b11);
   *du = (1 - fy) * (b10 - b00) + fy * (b11 - b01);
   *dw = (1 - fx) * (b01 - b00) + fx * (b11 - b10);
