@@ -1,5 +1,7 @@
 #include "slam/sim/floor_texture.hpp"
 
+#include "slam/sim/noise.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -7,32 +9,6 @@
 
 namespace slam::sim {
 namespace {
-
-std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-/// Uniform [0, 1) from a lattice point, reproducible everywhere.
-double lattice(std::int64_t ix, std::int64_t iy, std::uint64_t seed) {
-  const std::uint64_t h = mix(seed ^ mix(static_cast<std::uint64_t>(ix) * 0x632BE59BD9B4E019ull ^
-                                         static_cast<std::uint64_t>(iy)));
-  return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
-}
-
-/// Smooth value noise in [-1, 1] with one lattice cell per unit.
-double value_noise(double x, double y, std::uint64_t seed) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  double u = x - fx, v = y - fy;
-  u = u * u * (3 - 2 * u);
-  v = v * v * (3 - 2 * v);
-  const double a = lattice(ix, iy, seed), b = lattice(ix + 1, iy, seed);
-  const double c = lattice(ix, iy + 1, seed), d = lattice(ix + 1, iy + 1, seed);
-  return 2 * ((a * (1 - u) + b * u) * (1 - v) + (c * (1 - u) + d * u) * v) - 1;
-}
 
 std::uint8_t clamp8(double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0l, 255l)); }
 
@@ -61,7 +37,7 @@ FloorTexture make_floor_texture(const World& world, int threads) {
   tex.width = std::max(1, static_cast<int>(std::ceil((world.hi.x - world.lo.x) / s.resolution)));
   tex.height = std::max(1, static_cast<int>(std::ceil((world.hi.y - world.lo.y) / s.resolution)));
   tex.rgb.resize(static_cast<std::size_t>(tex.width) * tex.height * 3);
-  const std::uint64_t seed = mix(s.seed ^ 0xF100Full);
+  const std::uint64_t seed = mix64(s.seed ^ 0xF100Full);
 
   // Tiles, grout and noise: a pure function of the texel centre, so rows can
   // be split over threads without changing the result.

@@ -35,7 +35,7 @@ io::DepthImage16 render_disparity(const Scene& scene, const KinectModel& k, cons
   img.pixels.assign(static_cast<std::size_t>(k.width) * k.height, kInvalidDisparity);
   for (int j = 0; j < k.height; ++j) {
     for (int i = 0; i < k.width; ++i) {
-      const double noise = N(rng);  // drawn for every pixel: same sequence whatever hits
+      const double noise = o.disparity_noise > 0 ? N(rng) : 0.0;  // drawn for every pixel whatever it hits
       const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), o.max_depth);
       if (!hit || hit.t < o.min_depth) continue;
       const double d = std::round(KinectModel::disparity_of_depth(hit.t) + o.disparity_noise * noise);

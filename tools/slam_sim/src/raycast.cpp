@@ -1,5 +1,7 @@
 #include "slam/sim/raycast.hpp"
 
+#include "slam/sim/noise.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,6 +30,15 @@ bool segment_touches_box(V2 a, V2 b, V2 lo, V2 hi) {
   return true;
 }
 
+/// Lambert-like shading from a fixed horizontal light, so walls facing
+/// different ways differ in brightness (the images read as rooms, not a void).
+double facing(double nx, double ny) { return 0.78 + 0.22 * std::abs(0.6 * nx + 0.8 * ny); }
+
+Rgb scale(Rgb c, double f) {
+  auto s = [f](std::uint8_t v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v * f), 0l, 255l)); };
+  return {s(c.r), s(c.g), s(c.b)};
+}
+
 }  // namespace
 
 void Scene::add_solid_planes(Solid& s, V2 c, double yaw, double hx, double hy) const {
@@ -50,7 +61,7 @@ void Scene::add_solid_planes(Solid& s, V2 c, double yaw, double hx, double hy) c
 }
 
 Scene::Scene(const World& world, const FloorTexture* floor, double cell_size)
-    : world_(world), floor_(floor), cell_(cell_size) {
+    : world_(world), floor_(floor), seed_(mix64(world.floor.seed ^ 0x3A11ull)), cell_(cell_size) {
   for (const auto& w : world.walls)
     if (w.material != Material::Glass) walls_.push_back(w);
   for (const auto& b : world.boxes) {
@@ -139,7 +150,11 @@ void Scene::hit_wall(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) const
   best.t = t;
   best.kind = HitKind::Wall;
   best.material = w.material;
-  best.color = w.color;
+  // Plaster: the wall's colour, shaded by its facing, mottled by noise along
+  // it (10 cm scale), with a dark 10 cm skirting board.
+  const double len = norm(e);
+  const double f = facing(-e.y / len, e.x / len) * (1 + 0.06 * value_noise(s * len / 0.1, z / 0.1, seed_ + i));
+  best.color = scale(w.color, z < 0.1 ? 0.45 * f : f);
 }
 
 void Scene::hit_solid(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) const {
@@ -167,7 +182,8 @@ void Scene::hit_solid(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) cons
   if (best.kind == HitKind::RampTop && floor_) {
     best.color = floor_->at(o.x + t0 * d.x, o.y + t0 * d.y);
   } else {
-    best.color = s.color;
+    const V3& n = s.planes[face].n;
+    best.color = scale(s.color, n.z > 0.5 ? 1.0 : facing(n.x, n.y));
   }
 }
 
@@ -193,7 +209,8 @@ void Scene::hit_cylinder(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) c
   best.t = t;
   best.kind = HitKind::Obstacle;
   best.material = c.material;
-  best.color = c.color;
+  const double px = m.x + t * d.x, py = m.y + t * d.y;
+  best.color = o.z + t * d.z >= c.height - 1e-9 ? c.color : scale(c.color, facing(px / c.radius, py / c.radius));
 }
 
 void Scene::test_cell(int cx, int cy, V3 o, V3 d, double t_end, Hit& best) const {

@@ -87,7 +87,7 @@ EncoderData simulate_encoders(const TrueMotion& motion, const EncoderOptions& o,
 ImuData simulate_imu(const TrueMotion& motion, const ImuOptions& o, std::uint64_t seed) {
   std::mt19937_64 clock_rng(stream_seed(seed, "imu/clock")), rng(stream_seed(seed, "imu"));
   std::normal_distribution<double> N(0, 1);
-  constexpr double g = 9.80665, h = 0.005;
+  constexpr double g = 9.80665, h = 0.01;  // h: finite-difference half-window (smooths ramp kinks like a suspension)
   ImuData d;
   d.t = make_stamps(o.clock, motion.duration(), clock_rng);
   const std::size_t m = d.t.size();

@@ -55,6 +55,7 @@ class Scene {
 
   const World& world_;
   const FloorTexture* floor_;
+  std::uint64_t seed_;  ///< wall mottling
   std::vector<Wall> walls_;  ///< glass removed
   std::vector<Solid> solids_;
   std::vector<Cylinder> cylinders_;
