@@ -54,9 +54,13 @@ for n in $particles; do run "rbpf_p$n" "slam.particles=$n"; done
 run single_map_p100 slam.particles=100 slam.single_map=true
 if [ "$mrpt" = 1 ]; then
   if [ -x "$build/tools/log2rawlog/log2rawlog" ] && command -v rbpf-slam >/dev/null; then
-    SLAM_BUILD_DIR="$build" "$root/tools/baseline/mrpt_rbpf_slam.sh" --log "$data" --out "$out/mrpt" --particles 100 \
-      --laser-x 0.30 >/dev/null
-    echo "mrpt rbpf-slam p100    wall/rss: $(cat "$out/mrpt/time.txt" 2>/dev/null || cat "$out/mrpt/time.raw")  ATE $(ate "$out/mrpt/trajectory.tum") m"
+    # log2rawlog reads CARMEN logs only so far; the baseline is reported as skipped until it takes this data.
+    if SLAM_BUILD_DIR="$build" "$root/tools/baseline/mrpt_rbpf_slam.sh" --log "$data" --out "$out/mrpt" \
+        --particles 100 --laser-x 0.30 >/dev/null 2>"$out/mrpt.err"; then
+      echo "mrpt rbpf-slam p100    wall/rss: $(cat "$out/mrpt/time.txt" 2>/dev/null || cat "$out/mrpt/time.raw")  ATE $(ate "$out/mrpt/trajectory.tum") m"
+    else
+      echo "mrpt rbpf-slam: failed: $(head -c 300 "$out/mrpt.err")"
+    fi
   else
     echo "mrpt rbpf-slam: skipped (needs log2rawlog and rbpf-slam)"
   fi
