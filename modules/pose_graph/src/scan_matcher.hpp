@@ -1,0 +1,37 @@
+#pragma once
+#include <mrpt/poses/CPose2D.h>
+
+#include <vector>
+
+#include "likelihood_grid.hpp"
+
+namespace slam::pose_graph {
+
+struct SearchOptions {
+  double linear_window = 0.3;   ///< m; +- around the guess, in x and y
+  double angular_window = 0.2;  ///< rad; +- around the guess
+  double angular_step = 0.01;   ///< rad
+  double prior_linear_sigma = 0;   ///< m; > 0: score *= Gaussian of the distance to the guess
+  double prior_angular_sigma = 0;  ///< rad
+};
+
+struct MatchResult {
+  mrpt::poses::CPose2D pose;  ///< robot pose in the grid's frame
+  double score = 0;           ///< mean likelihood of the points at `pose` (0..1)
+  double eigen_ratio = 0;     ///< min/max eigenvalue of the translation information; ~0 = degenerate (corridor)
+};
+
+/// Correlative search over the window (Olson 2009; Hess et al. 2016): the
+/// pose maximising the mean grid value of `points` (robot frame) times the
+/// prior. Depth-first branch and bound over `pyramid` (build_pyramid; one
+/// level = exhaustive) finds the same optimum as the exhaustive search. Ties
+/// go to the first pose in a fixed order, so the result is deterministic.
+MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
+                               const mrpt::poses::CPose2D& guess, const SearchOptions& options);
+
+/// Sub-cell refinement by Levenberg-Marquardt on sum (1 - M(T p))^2 with the
+/// bilinear grid; also fills score and eigen_ratio at the result.
+MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& points,
+                         const mrpt::poses::CPose2D& start, int iterations = 10);
+
+}  // namespace slam::pose_graph
