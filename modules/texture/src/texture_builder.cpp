@@ -27,8 +27,8 @@ struct FrameResult {
   std::vector<Sample> samples;
   CloudStats cloud;
   bool floor_found = false;
-  std::vector<ColorPoint> floor_world, cloud_world, octomap_world;  // export_3d only
-  mrpt::math::TPoint3D camera;
+  std::vector<ColorPoint> floor_world, cloud_world;  // export_3d only
+  CameraRays rays;                                   // export_3d only
 };
 
 std::vector<ColorPoint> to_world(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& pose) {
@@ -63,9 +63,10 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   if (o.export_3d) {
     r.floor_world = voxel_downsample(floor, o.voxel_leaf);
     r.cloud_world = voxel_downsample(to_world(body, job.body_in_world), o.voxel_leaf);
-    r.octomap_world = voxel_downsample(r.cloud_world, o.octomap.resolution);
+    // One ray per octree voxel is enough, and ray casting is the costly part of the 3-D export.
     const auto cam = (job.body_in_world + o.kinect.optical_in_body());
-    r.camera = {cam.x(), cam.y(), cam.z()};
+    r.rays = cast_camera_rays(voxel_downsample(r.cloud_world, o.octomap.resolution), {cam.x(), cam.y(), cam.z()},
+                              o.octomap);
   }
   return r;
 }
@@ -174,7 +175,7 @@ void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::fu
           const auto t3 = Clock::now();
           scene_->floor.add(r.floor_world);
           scene_->cloud.add(r.cloud_world);
-          scene_->octomap.insert_camera(r.octomap_world, r.camera);
+          scene_->octomap.insert(r.rays);
           stats_.export_3d_seconds += seconds_since(t3);
         }
         if (progress) progress(++done);

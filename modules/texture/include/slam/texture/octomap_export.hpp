@@ -16,6 +16,27 @@ struct OctomapOptions {
   double lidar_max_range = 10.0;  ///< m; the same for lidar rays
 };
 
+/// One camera frame's ray casting (the costly part of an octree update), done
+/// on any thread by cast_camera_rays and applied in frame order by insert().
+class CameraRays {
+ public:
+  CameraRays();
+  ~CameraRays();
+  CameraRays(CameraRays&&) noexcept;
+  CameraRays& operator=(CameraRays&&) noexcept;
+
+ private:
+  friend class OctomapBuilder;
+  friend CameraRays cast_camera_rays(const std::vector<ColorPoint>&, const mrpt::math::TPoint3D&,
+                                     const OctomapOptions&);
+  struct Keys;
+  std::unique_ptr<Keys> keys_;
+};
+
+/// Free and occupied cells of camera points seen from `origin` (world frame), cut at max_range.
+CameraRays cast_camera_rays(const std::vector<ColorPoint>& world, const mrpt::math::TPoint3D& origin,
+                            const OctomapOptions& options);
+
 /// Two octrees built from world-frame measurements: `map.bt` (occupancy, from
 /// camera rays and lidar rays) and `map_color.ot` (occupancy from camera rays,
 /// with the colours of the points in each occupied leaf averaged).
@@ -28,6 +49,8 @@ class OctomapBuilder {
 
   /// Camera points as rays from the camera origin, into both trees.
   void insert_camera(const std::vector<ColorPoint>& world, const mrpt::math::TPoint3D& origin);
+  /// The same with the rays already cast (by cast_camera_rays with the same options).
+  void insert(const CameraRays& rays);
   /// Lidar endpoints as rays from the lidar, into the occupancy tree.
   void insert_lidar(const std::vector<mrpt::math::TPoint3D>& world, const mrpt::math::TPoint3D& origin);
   std::size_t occupancy_leaves() const;
