@@ -41,7 +41,7 @@ std::map<std::string, std::function<void(RefineOptions&, double)>> option_table(
   SLAM_OPT(loop_branch_depth); SLAM_OPT(loop_gate_xy); SLAM_OPT(loop_gate_per_m); SLAM_OPT(loop_confirm_keyframes); SLAM_OPT(loop_confirm_xy); SLAM_OPT(loop_confirm_phi); SLAM_OPT(loop_cached_submaps); SLAM_OPT(loop_min_score); SLAM_OPT(loop_min_eigen_ratio); SLAM_OPT(sequential_sigma_xy);
   SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
   SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
-  SLAM_OPT(optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
+  SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
 #undef SLAM_OPT
   return t;
 }

@@ -132,12 +132,15 @@ class Refiner {
       timed(st_.seconds_loops, [&] {
         if (k % std::max(1, o_.loop_every) == 0 && search_loops(k)) pending = true;
       });
-      if (pending && k - last_opt >= o_.optimize_every) {
-        timed(st_.seconds_optimize, [&] { optimize(); });
+      // Optimising costs O(graph size): the interval grows with the graph.
+      const int interval = std::max(o_.optimize_every, static_cast<int>(o_.optimize_growth * k));
+      if (pending && k - last_opt >= interval) {
+        timed(st_.seconds_optimize, [&] { optimize(o_.optimizer_iterations); });
         pending = false, last_opt = k;
       }
     }
-    if (pending || st_.loop_closures_accepted > 0) timed(st_.seconds_optimize, [&] { optimize(); });
+    if (pending || st_.loop_closures_accepted > 0)
+      timed(st_.seconds_optimize, [&] { optimize(o_.final_optimizer_iterations); });
     std::vector<CPose2D> out;
     timed(st_.seconds_non_keyframes, [&] { out = all_poses(poses, scans); });
     return out;
@@ -304,7 +307,7 @@ class Refiner {
     return (-e.z) + ((-est[e.from]) + est[e.to]);
   }
 
-  void solve() {
+  void solve(int iterations) {
     mrpt::graphs::CNetworkOfPoses2DInf g;
     for (std::size_t i = 0; i < est_.size(); ++i) g.nodes[i] = est_[i];
     g.root = 0;
@@ -318,7 +321,7 @@ class Refiner {
     }
     mrpt::graphslam::TResultInfoSpaLevMarq info;
     mrpt::containers::yaml params = mrpt::containers::yaml::Map();
-    params["max_iterations"] = static_cast<uint64_t>(o_.optimizer_iterations);
+    params["max_iterations"] = static_cast<uint64_t>(iterations);
     mrpt::graphslam::optimize_graph_spa_levmarq(g, info, nullptr, params);
     for (std::size_t i = 0; i < est_.size(); ++i) est_[i] = g.nodes.at(i);
     ++st_.optimizations;
@@ -326,8 +329,8 @@ class Refiner {
 
   /// Optimises, then drops the worst closure the result disagrees with and
   /// optimises again, until every active closure is consistent.
-  void optimize() {
-    solve();
+  void optimize(int iterations) {
+    solve(iterations);
     for (int round = 0; round < 20; ++round) {
       double worst = 1.0;
       Edge* bad = nullptr;
@@ -340,7 +343,7 @@ class Refiner {
       if (!bad) break;
       bad->active = false;
       ++st_.loop_closures_rejected;
-      solve();
+      solve(iterations);
     }
   }
 

@@ -60,7 +60,9 @@ struct RefineOptions {
   double outlier_xy = 0.30;              ///< m; closures with a larger residual after optimising are dropped
   double outlier_phi = 0.09;             ///< rad (~5 deg)
   int optimize_every = 20;               ///< min keyframes between optimisations triggered by new closures
-  int optimizer_iterations = 30;         ///< Levenberg-Marquardt iterations per optimisation
+  double optimize_growth = 0.05;         ///< ... and at least this fraction of the keyframes so far
+  int optimizer_iterations = 10;         ///< Levenberg-Marquardt iterations per optimisation while mapping
+  int final_optimizer_iterations = 30;   ///< ... and for the final one
   // Non-keyframe scans
   bool refine_non_keyframes = true;      ///< match each non-keyframe scan against its keyframes' map (else follow the keyframe)
   int threads = 2;                       ///< worker threads (results do not depend on it)
