@@ -109,7 +109,10 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   texture::PairingStats pairing;
   const auto jobs = texture::make_jobs(log.rgbd, traj, o.rgb_pair_tolerance, &pairing);
   const auto line = path_line(traj);
-  const io::GeoRef geo = occupancy ? *occupancy : io::fit_georef({line}, o.resolution, o.margin);
+  // The occupancy map lives in the estimate's frame; a trajectory from a file
+  // (e.g. ground truth) may not, so it gets a grid of its own.
+  const bool on_map = occupancy && o.trajectory.empty();
+  const io::GeoRef geo = on_map ? *occupancy : io::fit_georef({line}, o.resolution, o.margin);
 
   texture::TextureBuilder builder(geo, builder_options(o));
   {
@@ -144,7 +147,7 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
       .field("pixels_outside_rgb", double(s.cloud.outside_rgb))
       .field("observed_cells", double(builder.map().observed_cells()));
   j.key("grid").begin_object();
-  j.field("from_occupancy_map", occupancy != nullptr)
+  j.field("from_occupancy_map", on_map)
       .field("resolution", geo.resolution)
       .field("origin_x", geo.origin_x)
       .field("origin_y", geo.origin_y)

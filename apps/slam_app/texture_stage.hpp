@@ -38,8 +38,8 @@ struct TextureStageResult {
 
 /// Textures the run's frames with `estimate` (or the [texture] trajectory),
 /// on the grid of `occupancy` when given (the SLAM map, so texture and map
-/// align cell for cell), else on a grid fitted to the trajectory plus the
-/// margin. Writes texture.png (RGBA; cells never seen have alpha 0),
+/// align cell for cell), else (and always with a [texture] trajectory, which
+/// may be in another frame) on a grid fitted to the trajectory plus the margin. Writes texture.png (RGBA; cells never seen have alpha 0),
 /// texture.yaml, texture_path.png, and with export_3d floor.pcd, cloud.pcd,
 /// map.bt, map_color.ot into `dir`.
 TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::SensorLog& log,

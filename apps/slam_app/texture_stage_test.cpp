@@ -98,9 +98,16 @@ TEST(TextureStage, OccupancyGridAndTumTrajectoryAreUsed) {
   grid.origin_y = -3;
   grid.width = 80;
   grid.height = 60;
+  // A trajectory from a file may be in another frame than the map: own grid.
   const auto r = run_texture_stage(o, log, {}, &grid, dir, true);
   EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
-  EXPECT_NE(r.summary_json.find("\"from_occupancy_map\":true"), std::string::npos) << r.summary_json;
+  EXPECT_NE(r.summary_json.find("\"from_occupancy_map\":false"), std::string::npos) << r.summary_json;
+  // With the estimate, the texture takes the occupancy map's grid.
+  const std::vector<odometry::TimedPose> estimate = {{90.0, mrpt::poses::CPose2D()},
+                                                     {110.0, mrpt::poses::CPose2D(2, 0, 0)}};
+  o.trajectory.clear();
+  const auto r2 = run_texture_stage(o, log, estimate, &grid, dir, true);
+  EXPECT_NE(r2.summary_json.find("\"from_occupancy_map\":true"), std::string::npos) << r2.summary_json;
   const auto img = io::read_color_png(dir + "/texture.png");
   EXPECT_EQ(img.width, 80);
   EXPECT_EQ(img.height, 60);

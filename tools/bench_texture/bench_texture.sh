@@ -47,8 +47,16 @@ run() {
   "$app" --ini "$ini" --out "$out/$name/$case" --quiet
 }
 
+# The estimate's frame is the robot's start pose: place its texture with the true start pose.
+start_pose() {  # name -> "x y yaw" of the first ground-truth pose
+  awk '!/^#/ && NF == 8 { printf "%s %s %.9f\n", $2, $3, atan2(2 * ($8 * $7 + $5 * $6), 1 - 2 * ($6 * $6 + $7 * $7)); exit }' \
+    "$out/$1/data/ground_truth/trajectory.tum"
+}
+
 score() {  # name case [region] -> JSON
-  "$err" "$out/$1/$2/texture.yaml" "$out/$1/data/ground_truth/floor_texture.yaml" 0.15 ${3:-}
+  local frame="0 0 0"
+  [[ "$2" == slam_* ]] && frame="$(start_pose "$1")"
+  "$err" "$out/$1/$2/texture.yaml" "$out/$1/data/ground_truth/floor_texture.yaml" 0.15 $frame ${3:-}
 }
 
 simulate flat "$flat_ini"

@@ -59,19 +59,23 @@ MapFile read_map(const std::string& yaml) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3 && argc != 4 && argc != 8) {
+  if (argc != 7 && argc != 11) {
     std::fprintf(stderr,
-                 "usage: texture_error TEXTURE.yaml TRUTH.yaml [max_shift_m=0.15 [x0 y0 x1 y1]]\n"
-                 "  x0 y0 x1 y1: compare only cells inside this world rectangle, and report the\n"
-                 "  fraction of its cells the texture covers\n");
+                 "usage: texture_error TEXTURE.yaml TRUTH.yaml MAX_SHIFT_M X Y YAW [x0 y0 x1 y1]\n"
+                 "  X Y YAW: pose of the texture's frame in the truth's frame (0 0 0 for a texture\n"
+                 "  made with ground-truth poses; the true start pose for one made with the estimate)\n"
+                 "  x0 y0 x1 y1: compare only cells whose centre lies in this rectangle (truth frame),\n"
+                 "  and report the fraction of its cells the texture covers\n");
     return 2;
   }
   const MapFile tex = read_map(argv[1]);
   const MapFile truth = read_map(argv[2]);
-  const double max_shift = argc > 3 ? std::stod(argv[3]) : 0.15;
-  const bool region = argc == 8;
-  const double rx0 = region ? std::stod(argv[4]) : 0, ry0 = region ? std::stod(argv[5]) : 0;
-  const double rx1 = region ? std::stod(argv[6]) : 0, ry1 = region ? std::stod(argv[7]) : 0;
+  const double max_shift = std::stod(argv[3]);
+  const double fx = std::stod(argv[4]), fy = std::stod(argv[5]), fyaw = std::stod(argv[6]);
+  const double cs = std::cos(fyaw), sn = std::sin(fyaw);
+  const bool region = argc == 11;
+  const double rx0 = region ? std::stod(argv[7]) : 0, ry0 = region ? std::stod(argv[8]) : 0;
+  const double rx1 = region ? std::stod(argv[9]) : 0, ry1 = region ? std::stod(argv[10]) : 0;
   std::size_t region_cells = 0;
   // Integral image of the truth: its mean over any texture cell in O(1).
   cv::Mat truth_bgr;
@@ -87,7 +91,7 @@ int main(int argc, char** argv) {
   const int tw = truth_bgr.cols, th = truth_bgr.rows;
 
   struct Cell {
-    double x0, y0;  // lower-left corner, world
+    double x, y;  // centre, truth frame
     double bgr[3];
   };
   std::vector<Cell> cells;
@@ -95,26 +99,28 @@ int main(int argc, char** argv) {
   for (int r = 0; r < tex.image.rows; ++r)
     for (int c = 0; c < tex.image.cols; ++c) {
       const auto* p = tex.image.ptr<std::uint8_t>(r) + c * tex.image.channels();
-      const double x0 = tex.origin_x + c * tex.resolution, y0 = tex.origin_y + (tex.image.rows - 1 - r) * tex.resolution;
+      const double mx = tex.origin_x + (c + 0.5) * tex.resolution;
+      const double my = tex.origin_y + (tex.image.rows - r - 0.5) * tex.resolution;
+      const double x = fx + cs * mx - sn * my, y = fy + sn * mx + cs * my;
       if (region) {
-        const double cx = x0 + 0.5 * tex.resolution, cy = y0 + 0.5 * tex.resolution;
-        if (cx < rx0 || cx > rx1 || cy < ry0 || cy > ry1) continue;
+        if (x < rx0 || x > rx1 || y < ry0 || y > ry1) continue;
         ++region_cells;
       }
       if (has_alpha && p[3] == 0) continue;
-      cells.push_back({x0, y0, {double(p[0]), double(p[1]), double(p[2])}});
+      cells.push_back({x, y, {double(p[0]), double(p[1]), double(p[2])}});
     }
 
-  // Error at shift (sx, sy) metres: the truth window is moved by the shift.
+  // Error at shift (sx, sy) metres: the truth window (a texture cell, axis-aligned
+  // in the truth frame) is moved by the shift.
+  const double half = 0.5 * tex.resolution;
   auto error = [&](double sx, double sy, double out[3], std::size_t& n) {
     out[0] = out[1] = out[2] = 0;
     n = 0;
     for (const auto& cell : cells) {
-      const int c0 = static_cast<int>(std::lround((cell.x0 + sx - truth.origin_x) / truth.resolution));
-      const int c1 = static_cast<int>(std::lround((cell.x0 + sx + tex.resolution - truth.origin_x) / truth.resolution));
-      const int top = static_cast<int>(
-          std::lround(th - (cell.y0 + sy + tex.resolution - truth.origin_y) / truth.resolution));
-      const int bottom = static_cast<int>(std::lround(th - (cell.y0 + sy - truth.origin_y) / truth.resolution));
+      const int c0 = static_cast<int>(std::lround((cell.x + sx - half - truth.origin_x) / truth.resolution));
+      const int c1 = static_cast<int>(std::lround((cell.x + sx + half - truth.origin_x) / truth.resolution));
+      const int top = static_cast<int>(std::lround(th - (cell.y + sy + half - truth.origin_y) / truth.resolution));
+      const int bottom = static_cast<int>(std::lround(th - (cell.y + sy - half - truth.origin_y) / truth.resolution));
       if (c0 < 0 || top < 0 || c1 > tw || bottom > th || c1 <= c0 || bottom <= top) continue;
       const double area = double(c1 - c0) * (bottom - top);
       const auto& a = integral.at<cv::Vec3d>(top, c0);
