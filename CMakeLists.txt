@@ -11,7 +11,6 @@ endif()
 
 option(SLAM_WERROR "Treat warnings in project code as errors" ON)
 option(SLAM_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(SLAM_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 set(SLAM_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the recorded real data sets (tests skip when absent)")
 
@@ -60,6 +59,7 @@ endfunction()
 add_subdirectory(modules/io)
 add_subdirectory(modules/odometry)
 add_subdirectory(modules/rbpf_slam)
+add_subdirectory(modules/pose_graph)
 add_subdirectory(modules/texture)
 add_subdirectory(apps/slam_app)
 add_subdirectory(tools)

@@ -46,6 +46,7 @@ OptionTable AppConfig::table() {
   t.add_path("output", "dir", &output.dir, "Output folder (created; --out overrides).");
   bind_texture_options(t, texture);
   bind_slam_options(t, slam);
+  bind_refine_options(t, refine);
   return t;
 }
 

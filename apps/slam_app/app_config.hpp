@@ -5,6 +5,7 @@
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
 #include "slam_stage.hpp"
+#include "refine_stage.hpp"
 #include "texture_stage.hpp"
 
 namespace slam::app {
@@ -41,6 +42,7 @@ struct AppConfig {
   OutputOptions output;
   TextureStageOptions texture;
   SlamStageOptions slam;
+  RefineStageOptions refine;
   bool quiet = false;
 
   /// Every ini key, bound to the fields above with its help text.

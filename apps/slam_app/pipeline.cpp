@@ -163,6 +163,14 @@ void Pipeline::run() {
     estimate = slam.trajectory;
     stages.field("slam_s", slam.seconds);
   }
+  RefineStageResult refined;
+  const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size();
+  if (run_refine) {
+    io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
+    refined = run_refine_stage(c.refine, log, estimate);
+    estimate = refined.trajectory;
+    stages.field("refine_s", refined.seconds);
+  }
 
   // Outputs.
   t0 = Clock::now();
@@ -215,6 +223,7 @@ void Pipeline::run() {
   j.raw("stages", stages.str());
   if (c.input.use_camera) j.raw("texture", texture.summary_json);
   if (run_slam) j.raw("slam", slam.summary_json);
+  if (run_refine) j.raw("refine", refined.summary_json);
   j.field("total_s", seconds_since(t_start));
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();

@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Real-data benchmark (Kuemmerle et al. 2009 logs): slam_app with ONE configuration
+(config/carmen.ini, not tuned per data set) against MRPT's own rbpf-slam, in one run.
+
+  tools/bench_carmen/bench_carmen.py [--data DIR] [--out DIR] [--sets intel,aces,fr079,mit-killian]
+                                     [--no-mrpt] [--mrpt-particles 20] [--set SECTION.KEY=VALUE ...]
+
+For each log: slam_app's wall time, scans/s, peak RSS and the relation metric of the
+final (refined) and the filter-only trajectory; MRPT rbpf-slam (ICP-based proposal,
+its shipped gridmapping_RBPF_ICPbased_intel.ini) on the same log converted by our io
+module; the ratio of wall times. Writes OUT/results.md and OUT/results.json.
+"""
+import argparse, json, os, subprocess, sys, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BUILD = os.environ.get("SLAM_BUILD_DIR", os.path.join(ROOT, "build"))
+APP = os.path.join(BUILD, "apps/slam_app/slam_app")
+EVAL = os.path.join(BUILD, "tools/slam_eval/slam_eval")
+MRPT = os.path.join(ROOT, "tools/baseline/mrpt_rbpf_slam.sh")
+# Per-log facts from the data's SOURCE.md (laser mount; whether its stamps match the relations).
+LOGS = {
+    "intel": {"log": "derived/intel.from-bag.clf.gz", "laser_x": 0.0, "relations": "intel.relations"},
+    "aces": {"log": "derived/aces.from-bag.clf.gz", "laser_x": 0.0, "relations": "aces.relations"},
+    "fr079": {"log": "derived/fr079.from-bag.clf.gz", "laser_x": 0.04, "relations": "fr079.relations"},
+    # Synthetic stamps: cannot be matched to its relations; speed and map only.
+    "mit-killian": {"log": "derived/mit-killian.from-clf2bag.clf.gz", "laser_x": 0.0, "relations": None},
+}
+
+
+def run(cmd, log_path):
+    with open(log_path, "w") as log:
+        t0 = time.monotonic()
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        return rc, time.monotonic() - t0
+
+
+def relation_metric(estimate, relations, out_json):
+    if relations is None or not os.path.exists(estimate):
+        return None
+    rc = subprocess.call([EVAL, "--estimate", estimate, "--relations", relations, "--json", out_json],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    if rc != 0:
+        return None
+    r = json.load(open(out_json))["relations"]
+    return {"trans_m": r["translation_m"]["mean"], "trans_std": r["translation_m"]["std"],
+            "rot_deg": r["rotation_deg"]["mean"], "rot_std": r["rotation_deg"]["std"],
+            "evaluated": r["evaluated"], "unmatched": r["unmatched"]}
+
+
+def log_duration(tum):
+    stamps = [float(l.split()[0]) for l in open(tum) if l.strip() and not l.startswith("#")]
+    return max(stamps) - min(stamps) if stamps else 0.0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data", "kuemmerle2009-slam-benchmark"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "out", "bench_carmen"))
+    ap.add_argument("--sets", default="intel,aces,fr079,mit-killian")
+    ap.add_argument("--no-mrpt", action="store_true", help="skip MRPT's rbpf-slam (it takes minutes per log)")
+    ap.add_argument("--mrpt-particles", type=int, default=20)
+    ap.add_argument("--set", action="append", default=[], help="extra slam_app override, for experiments")
+    a = ap.parse_args()
+    if not os.path.isdir(a.data):
+        sys.exit(f"bench_carmen: data folder {a.data} not found")
+    for exe in (APP, EVAL):
+        if not os.access(exe, os.X_OK):
+            sys.exit(f"bench_carmen: {exe} is missing: build first (tools/build.sh)")
+    rows = []
+    for name in a.sets.split(","):
+        spec = LOGS[name]
+        log = os.path.join(a.data, spec["log"])
+        rel = os.path.join(a.data, spec["relations"]) if spec["relations"] else None
+        out = os.path.join(a.out, name)
+        os.makedirs(out, exist_ok=True)
+        ours = os.path.join(out, "slam_app")
+        cmd = [APP, "--ini", os.path.join(ROOT, "config/carmen.ini"), "--set", f"input.path={log}",
+               "--set", f"robot.lidar_x={spec['laser_x']}", "--out", ours, "--quiet"]
+        for s in a.set:
+            cmd += ["--set", s]
+        print(f"[{name}] slam_app ...", flush=True)
+        rc, wall = run(cmd, os.path.join(out, "slam_app.log"))
+        if rc != 0:
+            print(f"[{name}] slam_app failed (exit {rc}); see {out}/slam_app.log", flush=True)
+            rows.append({"set": name, "tool": "slam_app", "failed": True})
+            continue
+        summary = json.load(open(os.path.join(ours, "summary.json")))
+        duration = log_duration(os.path.join(ours, "trajectory.tum"))
+        row = {"set": name, "tool": "slam_app", "scans": summary["counts"]["scans"],
+               "processed": summary.get("slam", {}).get("updates", 0),
+               "particles": summary.get("slam", {}).get("particles", 0), "wall_s": wall,
+               "data_s": duration, "peak_rss_mib": summary["peak_rss_mib"],
+               "final": relation_metric(os.path.join(ours, "trajectory.tum"), rel, os.path.join(out, "eval.json")),
+               "filter": relation_metric(os.path.join(ours, "trajectory_filter.tum"), rel,
+                                         os.path.join(out, "eval_filter.json")),
+               "map": os.path.join(ours, "map.png")}
+        rows.append(row)
+        if not a.no_mrpt:
+            print(f"[{name}] MRPT rbpf-slam ...", flush=True)
+            mrpt_out = os.path.join(out, "mrpt")
+            rc, mwall = run([MRPT, "--log", log, "--out", mrpt_out, "--particles", str(a.mrpt_particles),
+                             "--laser-x", str(spec["laser_x"])], os.path.join(out, "mrpt.log"))
+            m = {"set": name, "tool": "mrpt rbpf-slam", "scans": row["scans"], "particles": a.mrpt_particles,
+                 "failed": rc != 0, "data_s": duration}
+            if rc == 0:
+                t = dict(l.split() for l in open(os.path.join(mrpt_out, "time.txt")))
+                m.update({"wall_s": float(t["wall_s"]), "peak_rss_mib": float(t["peak_rss_mib"]),
+                          "final": relation_metric(os.path.join(mrpt_out, "trajectory.tum"), rel,
+                                                   os.path.join(out, "eval_mrpt.json"))})
+                row["mrpt_wall_ratio"] = m["wall_s"] / wall
+            rows.append(m)
+    json.dump(rows, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    lines = ["| data set | tool | scans | processed | particles | wall s | scans/s | x real time | peak RSS MiB "
+             "| trans m (filter) | rot deg (filter) | MRPT wall / ours |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    fmt = lambda m: "n/a" if not m else f"{m['trans_m']:.4f} ± {m['trans_std']:.4f}"
+    fmr = lambda m: "n/a" if not m else f"{m['rot_deg']:.3f} ± {m['rot_std']:.3f}"
+    for r in rows:
+        if r.get("failed"):
+            lines.append(f"| {r['set']} | {r['tool']} | FAILED | | | | | | | | | |")
+            continue
+        filt_t = f" ({r['filter']['trans_m']:.4f})" if r.get("filter") else ""
+        filt_r = f" ({r['filter']['rot_deg']:.3f})" if r.get("filter") else ""
+        lines.append(
+            f"| {r['set']} | {r['tool']} | {r['scans']} | {r.get('processed', '')} | {r['particles']} "
+            f"| {r['wall_s']:.1f} | {r['scans'] / r['wall_s']:.0f} | {r['data_s'] / r['wall_s']:.0f} "
+            f"| {r['peak_rss_mib']:.0f} | {fmt(r.get('final'))}{filt_t} | {fmr(r.get('final'))}{filt_r} "
+            f"| {r['mrpt_wall_ratio']:.1f} |" if "mrpt_wall_ratio" in r else
+            f"| {r['set']} | {r['tool']} | {r['scans']} | {r.get('processed', '')} | {r['particles']} "
+            f"| {r['wall_s']:.1f} | {r['scans'] / r['wall_s']:.0f} | {r['data_s'] / r['wall_s']:.0f} "
+            f"| {r['peak_rss_mib']:.0f} | {fmt(r.get('final'))}{filt_t} | {fmr(r.get('final'))}{filt_r} | |")
+    text = "\n".join(lines)
+    open(os.path.join(a.out, "results.md"), "w").write(text + "\n")
+    print(text)
+    for r in rows:
+        if r.get("map"):
+            print(f"map: {r['map']}")
+
+
+if __name__ == "__main__":
+    main()
