@@ -155,6 +155,14 @@ TEST(SlamAppCli, CarmenLogUsesOdomLinesAtScanStamps) {
             0)
       << out;
   EXPECT_NEAR(slam::io::read_tum(dir + "/l/dead_reckoning.tum")[1].pose.x(), 0.0, 1e-9);
+  // The optional pose-graph stage keeps the filter's trajectory beside the refined one.
+  ASSERT_EQ(run_app("--ini " + ini + " --set input.path=" + dir + "/tiny.log --set refine.enabled=true --out " + dir +
+                        "/r --quiet",
+                    &out),
+            0)
+      << out;
+  EXPECT_EQ(slam::io::read_tum(dir + "/r/trajectory_filter.tum").size(), 2u);
+  EXPECT_EQ(slam::io::read_tum(dir + "/r/trajectory.tum").size(), 2u);
   slam::test::write_file(dir + "/bad.log", "FLASER 5 1 2 3\n");
   EXPECT_NE(run_app("--ini " + ini + " --set input.path=" + dir + "/bad.log --out " + dir + "/b", &out), 0);
   EXPECT_NE(out.find("bad.log: line 1"), std::string::npos) << out;
