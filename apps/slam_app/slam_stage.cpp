@@ -169,11 +169,9 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   std::vector<odometry::TimedPose> dead_reckoning;
   double last_t = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n && !g_stop_requested; ++i) {
+    // File order, even where stamps run backwards (counted for the summary).
     const double t = odometry_at_scans[i].t;
-    if (!(t >= last_t)) {  // the filter needs time order; such scans are counted, not used
-      ++skipped;
-      continue;
-    }
+    if (t < last_t) ++skipped;
     last_t = t;
     slam.process({t, odometry_at_scans[i].pose, log.scans[i]});
     dead_reckoning.push_back(odometry_at_scans[i]);
@@ -206,9 +204,11 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   j.field("particles", double(slam.particle_count()))
       .field("single_map", fo.single_map)
       .field("scans_processed", double(st.scans))
-      .field("scans_skipped_out_of_order", double(skipped))
+      .field("scans_out_of_stamp_order", double(skipped))
       .field("updates", double(st.updates))
-      .field("resample_count", double(st.resample_scans.size()));
+      .field("resample_count", double(st.resample_scans.size()))
+      .field("match_points_per_update", st.updates > 1 ? double(st.match_points) / double(st.updates - 1) : 0.0)
+      .field("refine_evaluations_per_match", st.matches ? double(st.refine_evaluations) / double(st.matches) : 0.0);
   j.key("resample_scans").begin_array();
   for (auto s : st.resample_scans) j.value(double(s));
   j.end_array();

@@ -50,20 +50,28 @@ GridMap::Tile& GridMap::mutable_tile(int tx, int ty) {
 }
 
 void GridMap::add_span(int cy, int cx0, int cx1, int delta, int lo, int hi) {
-  if (cx1 <= cx0) return;
+  if (cx1 <= cx0 || delta == 0) return;
   reserve(cx0, cy, cx1 - 1, cy);
   const int ty = (cy >> kTileBits) - ty0_;
   const int row = (cy & (kTileSize - 1)) << kTileBits;
+  // A cell already at the clamp the delta pushes towards does not change.
+  const int sat = delta < 0 ? lo : hi;
   for (int cx = cx0; cx < cx1;) {
     const int tile_end = ((cx >> kTileBits) + 1) << kTileBits;
     const int end = std::min(cx1, tile_end);
-    Tile& t = mutable_tile((cx >> kTileBits) - tx0_, ty);
-    std::int16_t* cell = t.data() + row;
-    for (int x = cx; x < end; ++x) {
-      const int i = x & (kTileSize - 1);
-      cell[i] = static_cast<std::int16_t>(std::clamp(cell[i] + delta, lo, hi));
-    }
+    const int i0 = cx & (kTileSize - 1), i1 = i0 + (end - cx);
+    const int tx = (cx >> kTileBits) - tx0_;
     cx = end;
+    // Read first: a span that would not change leaves a shared tile shared
+    // (no copy), which saves both the clone and its memory.
+    if (const Tile* t = tiles_[static_cast<std::size_t>(ty) * ntx_ + tx].get()) {
+      const std::int16_t* cell = t->data() + row;
+      bool changes = false;
+      for (int i = i0; i < i1; ++i) changes |= cell[i] != sat;
+      if (!changes) continue;
+    }
+    std::int16_t* cell = mutable_tile(tx, ty).data() + row;
+    for (int i = i0; i < i1; ++i) cell[i] = static_cast<std::int16_t>(std::clamp(cell[i] + delta, lo, hi));
   }
 }
 

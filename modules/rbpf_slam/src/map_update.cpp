@@ -38,33 +38,55 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
     uy0 = std::min(uy0, w);
     uy1 = std::max(uy1, w);
   }
-  map.reserve(static_cast<int>(std::floor(ux0)) - 1, static_cast<int>(std::floor(uy0)) - 1,
-              static_cast<int>(std::floor(ux1)) + 1, static_cast<int>(std::floor(uy1)) + 1);
+  map.reserve(floor_int(ux0) - 1, floor_int(uy0) - 1,
+              floor_int(ux1) + 1, floor_int(uy1) + 1);
 
-  // Scan-line fill (even-odd, cell centres): collect every edge's crossing of each row centre.
-  thread_local std::vector<std::pair<int, double>> crossings;
-  crossings.clear();
+  // Scan-line fill (even-odd, cell centres): every edge's crossings of the row
+  // centres, bucketed by row (a counting pass, then a filling pass), so only
+  // the few crossings of one row need sorting.
   const std::size_t n = poly.size();
   if (miss != 0 && n >= 3) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& a = poly[i];
-      const auto& b = poly[(i + 1) % n];
-      if (a.second == b.second) continue;
-      const double w0 = std::min(a.second, b.second), w1 = std::max(a.second, b.second);
-      const int r0 = static_cast<int>(std::ceil(w0 - 0.5)), r1 = static_cast<int>(std::ceil(w1 - 0.5));
-      const double slope = (b.first - a.first) / (b.second - a.second);
-      for (int r = r0; r < r1; ++r) crossings.emplace_back(r, a.first + (r + 0.5 - a.second) * slope);
-    }
-    std::sort(crossings.begin(), crossings.end());
-    for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
-      // Rows always hold an even number of crossings; pair them up.
-      if (crossings[i].first != crossings[i + 1].first) {
-        --i;  // defensive: resynchronise on the next row
-        continue;
+    const int row0 = ceil_int(uy0 - 0.5), row1 = ceil_int(uy1 - 0.5);
+    if (row1 > row0) {
+      thread_local std::vector<int> start;
+      thread_local std::vector<double> xs;
+      const std::size_t rows = static_cast<std::size_t>(row1 - row0);
+      start.assign(rows + 1, 0);
+      auto edge_rows = [&](const std::pair<double, double>& a, const std::pair<double, double>& b, int& r0, int& r1) {
+        const double w0 = std::min(a.second, b.second), w1 = std::max(a.second, b.second);
+        r0 = ceil_int(w0 - 0.5);
+        r1 = ceil_int(w1 - 0.5);
+      };
+      for (std::size_t i = 0; i < n; ++i) {
+        int r0, r1;
+        edge_rows(poly[i], poly[i + 1 == n ? 0 : i + 1], r0, r1);
+        for (int r = r0; r < r1; ++r) ++start[static_cast<std::size_t>(r - row0) + 1];
       }
-      const int x0 = static_cast<int>(std::ceil(crossings[i].second - 0.5));
-      const int x1 = static_cast<int>(std::ceil(crossings[i + 1].second - 0.5));
-      map.add_span(crossings[i].first, x0, x1, miss, lo, hi);
+      for (std::size_t r = 0; r < rows; ++r) start[r + 1] += start[r];
+      xs.resize(static_cast<std::size_t>(start[rows]));
+      thread_local std::vector<int> fill;
+      fill.assign(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& a = poly[i];
+        const auto& b = poly[i + 1 == n ? 0 : i + 1];
+        int r0, r1;
+        edge_rows(a, b, r0, r1);
+        if (r1 <= r0) continue;
+        const double slope = (b.first - a.first) / (b.second - a.second);
+        for (int r = r0; r < r1; ++r)
+          xs[static_cast<std::size_t>(fill[static_cast<std::size_t>(r - row0)]++)] = a.first + (r + 0.5 - a.second) * slope;
+      }
+      for (std::size_t r = 0; r < rows; ++r) {
+        double* b = xs.data() + start[r];
+        double* e = xs.data() + start[r + 1];
+        std::sort(b, e);
+        // Rows always hold an even number of crossings; pair them up.
+        for (double* q = b; q + 1 < e; q += 2) {
+          const int x0 = ceil_int(q[0] - 0.5);
+          const int x1 = ceil_int(q[1] - 0.5);
+          map.add_span(row0 + static_cast<int>(r), x0, x1, miss, lo, hi);
+        }
+      }
     }
   }
 
@@ -73,8 +95,9 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
   cells.clear();
   for (const auto& p : scan.hits) {
     const auto [u, w] = to_cell(p);
-    const std::int64_t cx = static_cast<std::int64_t>(std::floor(u)), cy = static_cast<std::int64_t>(std::floor(w));
-    cells.push_back((cy << 32) | (cx & 0xffffffff));
+    const std::int64_t cx = floor_int(u), cy = floor_int(w);
+    const std::int64_t key = (cy << 32) | (cx & 0xffffffff);
+    if (cells.empty() || cells.back() != key) cells.push_back(key);  // neighbouring beams often share a cell
   }
   std::sort(cells.begin(), cells.end());
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());

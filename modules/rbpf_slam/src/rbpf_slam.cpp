@@ -54,8 +54,8 @@ void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
 
 void RbpfSlam::process(const ScanInput& in) {
   if (!in.scan) throw std::invalid_argument("RbpfSlam::process: scan is null");
-  if (!stamps_.empty() && in.t < stamps_.back())
-    throw std::invalid_argument("RbpfSlam::process: scan stamps must not run backwards");
+  // Stamps only label the poses: scans are processed in the order given (file
+  // order), since some logs' stamps run backwards (Intel's, 631 times).
   const ScanGeometry scan = make_scan_geometry(*in.scan, options_.map, options_.match);
   if (particles_.empty()) {
     stamps_.push_back(in.t);
@@ -91,6 +91,7 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
   // Scan-matched proposal and weights, one independent random stream per particle.
   auto t0 = Clock::now();
   const auto& points = scan.match_points;
+  evaluations_.assign(particles_.size(), 0);
   parallel_for(particles_.size(), threads_, [&](std::size_t i) {
     Particle& p = particles_[i];
     std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
@@ -101,6 +102,7 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
       const MatchResult m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0);
       p.pose = ScanMatcher::sample(m, rng);
       p.log_weight += m.log_normalizer / options_.temperature;
+      evaluations_[i] = m.evaluations;
     } else {
       // Source report: noisy prediction, then the best offset of the correlation grid, weighted by its score.
       std::normal_distribution<double> n01(0.0, 1.0);
@@ -109,9 +111,15 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
       const MatchResult m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0);
       p.pose = m.best;
       p.log_weight += m.best_log_likelihood / options_.temperature;
+      evaluations_[i] = m.evaluations;
     }
   });
   stats_.seconds.match += since(t0);
+  if (!points.empty()) {
+    stats_.matches += particles_.size();
+    stats_.match_points += points.size();
+    for (int e : evaluations_) stats_.refine_evaluations += static_cast<std::size_t>(e);
+  }
 
   t0 = Clock::now();
   std::vector<double> logw(particles_.size());

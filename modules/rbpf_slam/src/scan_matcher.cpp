@@ -20,65 +20,78 @@ ScanMatcher::ScanMatcher(const MatchOptions& options, const MapOptions& map)
 namespace {
 
 // Adds the occupancy evidence max(0, L) of cells [cx - w, cx + w] x [cy - w, cy + w]
-// into acc (row-major, side 2w+1). Rows inside one tile are read directly.
+// into acc (row-major, side 2w+1), reading each row straight from its tile(s).
 void accumulate_window(const GridMap& map, int cx, int cy, int w, int* acc) {
   constexpr int T = GridMap::kTileSize, B = GridMap::kTileBits;
   const int side = 2 * w + 1;
-  const int x0 = cx - w, x1 = cx + w;
-  const bool one_tile_x = (x0 >> B) == (x1 >> B);
+  const int x0 = cx - w;
+  const int tx0 = x0 >> B;
+  const int split = std::min(side, ((tx0 + 1) << B) - x0);  // columns [0, split) lie in tile tx0
+  const int ix0 = x0 & (T - 1);
+  int ty = std::numeric_limits<int>::min();
+  const GridMap::Tile* left = nullptr;
+  const GridMap::Tile* right = nullptr;
   for (int r = 0; r < side; ++r) {
     const int y = cy - w + r;
+    if ((y >> B) != ty) {
+      ty = y >> B;
+      left = map.tile(tx0, ty);
+      right = split < side ? map.tile(tx0 + 1, ty) : nullptr;
+    }
     int* out = acc + r * side;
-    if (one_tile_x) {
-      const GridMap::Tile* t = map.tile(x0 >> B, y >> B);
-      if (!t) continue;
-      const std::int16_t* row = t->data() + ((y & (T - 1)) << B) + (x0 & (T - 1));
-      for (int k = 0; k < side; ++k) out[k] += std::max<int>(0, row[k]);
-    } else {
-      for (int k = 0; k < side; ++k) out[k] += std::max<int>(0, map.at(x0 + k, y));
+    const int row = (y & (T - 1)) << B;
+    if (left) {
+      const std::int16_t* cell = left->data() + row + ix0;
+      for (int k = 0; k < split; ++k) out[k] += std::max<int>(0, cell[k]);
+    }
+    if (right) {
+      const std::int16_t* cell = right->data() + row;
+      for (int k = split; k < side; ++k) out[k] += std::max<int>(0, cell[k - split]);
     }
   }
 }
 
 // Evidence max(0, L) at cell centres, optionally 3x3 binomial-blurred, bilinearly
 // interpolated at (u, w) in cell units, with its gradient per cell.
-void interpolate(const GridMap& map, double u, double w, bool blur, double* value, double* du, double* dw) {
+inline void interpolate(const GridMap& map, double u, double w, bool blur, double* value, double* du, double* dw) {
+  constexpr int T = GridMap::kTileSize, B = GridMap::kTileBits;
   const double x = u - 0.5, y = w - 0.5;
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const int x0 = floor_int(x), y0 = floor_int(y);
   const double fx = x - x0, fy = y - y0;
-  double b00, b10, b01, b11;
+  int b00, b10, b01, b11;  // blurred values are sixteenths, kept exact as integers
   if (blur) {
-    // One 4x4 read gives the four blurred corners.
-    int raw[4][4];
+    // One 4x4 read gives the four blurred corners; the binomial blur is separable.
+    int h[4][2];
+    const bool one_tile_x = ((x0 - 1) >> B) == ((x0 + 2) >> B);
     for (int j = 0; j < 4; ++j) {
       const int cy = y0 - 1 + j;
-      const GridMap::Tile* t = map.tile((x0 - 1) >> GridMap::kTileBits, cy >> GridMap::kTileBits);
-      if (t && ((x0 - 1) >> GridMap::kTileBits) == ((x0 + 2) >> GridMap::kTileBits)) {
-        const std::int16_t* row = t->data() + ((cy & (GridMap::kTileSize - 1)) << GridMap::kTileBits) +
-                                  ((x0 - 1) & (GridMap::kTileSize - 1));
-        for (int i = 0; i < 4; ++i) raw[j][i] = std::max<int>(0, row[i]);
+      int r[4];
+      const GridMap::Tile* t = one_tile_x ? map.tile((x0 - 1) >> B, cy >> B) : nullptr;
+      if (t) {
+        const std::int16_t* row = t->data() + ((cy & (T - 1)) << B) + ((x0 - 1) & (T - 1));
+        for (int i = 0; i < 4; ++i) r[i] = std::max<int>(0, row[i]);
+      } else if (one_tile_x) {
+        r[0] = r[1] = r[2] = r[3] = 0;  // unknown tile
       } else {
-        for (int i = 0; i < 4; ++i) raw[j][i] = std::max<int>(0, map.at(x0 - 1 + i, cy));
+        for (int i = 0; i < 4; ++i) r[i] = std::max<int>(0, map.at(x0 - 1 + i, cy));
       }
+      h[j][0] = r[0] + 2 * r[1] + r[2];
+      h[j][1] = r[1] + 2 * r[2] + r[3];
     }
-    auto blurred = [&](int i, int j) {  // centre raw[j][i], 1 <= i, j <= 2
-      return (raw[j - 1][i - 1] + 2.0 * raw[j - 1][i] + raw[j - 1][i + 1] + 2.0 * raw[j][i - 1] + 4.0 * raw[j][i] +
-              2.0 * raw[j][i + 1] + raw[j + 1][i - 1] + 2.0 * raw[j + 1][i] + raw[j + 1][i + 1]) /
-             16.0;
-    };
-    b00 = blurred(1, 1);
-    b10 = blurred(2, 1);
-    b01 = blurred(1, 2);
-    b11 = blurred(2, 2);
+    b00 = h[0][0] + 2 * h[1][0] + h[2][0];
+    b10 = h[0][1] + 2 * h[1][1] + h[2][1];
+    b01 = h[1][0] + 2 * h[2][0] + h[3][0];
+    b11 = h[1][1] + 2 * h[2][1] + h[3][1];
   } else {
-    b00 = std::max<int>(0, map.at(x0, y0));
-    b10 = std::max<int>(0, map.at(x0 + 1, y0));
-    b01 = std::max<int>(0, map.at(x0, y0 + 1));
-    b11 = std::max<int>(0, map.at(x0 + 1, y0 + 1));
+    b00 = 16 * std::max<int>(0, map.at(x0, y0));
+    b10 = 16 * std::max<int>(0, map.at(x0 + 1, y0));
+    b01 = 16 * std::max<int>(0, map.at(x0, y0 + 1));
+    b11 = 16 * std::max<int>(0, map.at(x0 + 1, y0 + 1));
   }
-  *value = (1 - fy) * ((1 - fx) * b00 + fx * b10) + fy * ((1 - fx) * b01 + fx * b11);
-  *du = (1 - fy) * (b10 - b00) + fy * (b11 - b01);
-  *dw = (1 - fx) * (b01 - b00) + fx * (b11 - b10);
+  constexpr double k = 1.0 / 16.0;
+  *value = k * ((1 - fy) * ((1 - fx) * b00 + fx * b10) + fy * ((1 - fx) * b01 + fx * b11));
+  *du = k * ((1 - fy) * (b10 - b00) + fy * (b11 - b01));
+  *dw = k * ((1 - fx) * (b01 - b00) + fx * (b11 - b10));
 }
 
 }  // namespace
@@ -106,7 +119,7 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
     acc.assign(static_cast<std::size_t>(side) * side, 0);
     for (const auto& p : points) {
       const double wx = predicted.x() + c * p.x - s * p.y, wy = predicted.y() + s * p.x + c * p.y;
-      accumulate_window(map, static_cast<int>(std::floor(wx * inv_res)), static_cast<int>(std::floor(wy * inv_res)),
+      accumulate_window(map, floor_int(wx * inv_res), floor_int(wy * inv_res),
                         W, acc.data());
     }
     for (int j = 0; j < out_side; ++j) {
@@ -149,23 +162,38 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
   const Eigen::Vector3d start(predicted.x(), predicted.y(), predicted.phi());
   const double vmax = GridMap::kScale * max_logodds_;
   // Cost = -log posterior (up to a constant); fills the Gauss-Newton system at x.
+  int evaluations = 0;
   auto evaluate = [&](const Eigen::Vector3d& x, Eigen::Matrix3d& H, Eigen::Vector3d& grad, double& sum_r2) {
+    ++evaluations;
     const Eigen::Vector3d d = x - start;
-    H = prior_info.asDiagonal();
-    grad = -(prior_info.asDiagonal() * d);
-    sum_r2 = 0;
     const double c = std::cos(x[2]), s = std::sin(x[2]);
+    // Scalar sums of J J^T (upper triangle) and J r over the end points.
+    double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0, g0 = 0, g1 = 0, g2 = 0, r2 = 0;
+    const double kg = inv_res / vmax;  // evidence gradient per metre, normalised
     for (const auto& p : points) {
-      const double qx = x[0] + c * p.x - s * p.y, qy = x[1] + s * p.x + c * p.y;
+      const double rx = c * p.x - s * p.y, ry = s * p.x + c * p.y;
       double m, mu, mw;
-      interpolate(map, qx * inv_res, qy * inv_res, options_.blur, &m, &mu, &mw);
-      const double gx = mu * inv_res / vmax, gy = mw * inv_res / vmax;
+      interpolate(map, (x[0] + rx) * inv_res, (x[1] + ry) * inv_res, options_.blur, &m, &mu, &mw);
+      const double gx = mu * kg, gy = mw * kg;
       const double res_k = 1.0 - m / vmax;
-      const Eigen::Vector3d J(-gx, -gy, -(gx * (-s * p.x - c * p.y) + gy * (c * p.x - s * p.y)));
-      H += J * J.transpose() * inv_s2;
-      grad -= J * (res_k * inv_s2);
-      sum_r2 += res_k * res_k;
+      // J = d(residual)/d(x, y, theta) = -(gx, gy, gx * d(qx)/d(theta) + gy * d(qy)/d(theta)).
+      const double j0 = -gx, j1 = -gy, j2 = -(gy * rx - gx * ry);
+      h00 += j0 * j0;
+      h01 += j0 * j1;
+      h02 += j0 * j2;
+      h11 += j1 * j1;
+      h12 += j1 * j2;
+      h22 += j2 * j2;
+      g0 += j0 * res_k;
+      g1 += j1 * res_k;
+      g2 += j2 * res_k;
+      r2 += res_k * res_k;
     }
+    H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+    H *= inv_s2;
+    H += prior_info.asDiagonal();
+    grad = -(prior_info.asDiagonal() * d) - Eigen::Vector3d(g0, g1, g2) * inv_s2;
+    sum_r2 = r2;
     return 0.5 * sum_r2 * inv_s2 + 0.5 * d.dot(prior_info.asDiagonal() * d);
   };
   const Eigen::Vector3d lo(start[0] - (R + 1) * resolution_, start[1] - (R + 1) * resolution_,
@@ -177,8 +205,13 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
   Eigen::Vector3d grad;
   double sum_r2 = 0;
   double cost = evaluate(x, H, grad, sum_r2);
+  // Converged once the Gauss-Newton step would move less than 1 % of a cell
+  // and 1e-4 rad: checked before evaluating it, so a converged match costs no
+  // further pass over the points. A step that does not lower the cost is halved.
+  const double tol_xy = 0.01 * resolution_, tol_theta = 1e-4;
   for (int it = 0; it < options_.refine_iterations; ++it) {
     Eigen::Vector3d delta = H.ldlt().solve(grad);
+    if (std::abs(delta[0]) + std::abs(delta[1]) < tol_xy && std::abs(delta[2]) < tol_theta) break;
     bool accepted = false;
     for (int halving = 0; halving < 4 && !accepted; ++halving, delta *= 0.5) {
       const Eigen::Vector3d xn = (x + delta).cwiseMax(lo).cwiseMin(hi);  // stay in the searched window
@@ -195,7 +228,7 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
         accepted = true;
       }
     }
-    if (!accepted || (std::abs(delta[0]) + std::abs(delta[1]) < 1e-4 && std::abs(delta[2]) < 1e-4)) break;
+    if (!accepted) break;
   }
   const Eigen::Matrix3d cov = H.inverse();
   const Eigen::Vector3d d = x - start;
@@ -205,6 +238,7 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
   // log of integral(likelihood x normalised prior), Laplace approximation.
   r.log_normalizer = -0.5 * sum_r2 * inv_s2 - 0.5 * d.dot(prior_info.asDiagonal() * d) +
                      0.5 * std::log(cov.determinant()) + 0.5 * std::log(prior_info.prod());
+  r.evaluations = evaluations;
   return r;
 }
 

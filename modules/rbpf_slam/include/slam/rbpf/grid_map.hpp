@@ -8,6 +8,13 @@
 
 namespace slam::rbpf {
 
+/// floor() / ceil() to int without a libm call (exact for |v| < 2^31).
+inline int floor_int(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+inline int ceil_int(double v) { return -floor_int(-v); }
+
 /// Log-odds occupancy grid made of fixed-size tiles held by shared pointers
 /// with copy-on-write: copying a map copies only its tile-pointer table, and
 /// a write clones just the tiles it touches that another map still shares.
@@ -24,7 +31,7 @@ class GridMap {
   explicit GridMap(double resolution = 0.05);
 
   double resolution() const { return resolution_; }
-  int cell_of(double metres) const { return static_cast<int>(std::floor(metres / resolution_)); }
+  int cell_of(double metres) const { return floor_int(metres / resolution_); }
 
   /// Log-odds * kScale of a cell; 0 outside the allocated area.
   std::int16_t at(int cx, int cy) const {

@@ -32,6 +32,9 @@ struct FilterStats {
   std::size_t updates = 0;  ///< filter updates (scans after enough motion, plus the first)
   std::vector<double> ess;  ///< effective sample size after each update's weighting
   std::vector<std::size_t> resample_scans;  ///< scan indices where the particles were resampled
+  std::size_t matches = 0;              ///< scan matches run (particles x updates)
+  std::size_t match_points = 0;         ///< end points used by the matcher, summed over updates
+  std::size_t refine_evaluations = 0;   ///< Gauss-Newton cost evaluations, summed over all matches
   StageSeconds seconds;
 };
 
@@ -90,6 +93,7 @@ class RbpfSlam {
   mrpt::poses::CPose2D odometry_at_update_;
   std::vector<odometry::TimedPose> online_;
   FilterStats stats_;
+  std::vector<int> evaluations_;  // per particle, this update
 };
 
 }  // namespace slam::rbpf

@@ -20,6 +20,7 @@ struct MatchResult {
   mrpt::poses::CPose2D mean;
   std::array<double, 9> cov{};  ///< its 3x3 covariance (x, y, theta), row-major
   double log_normalizer = 0;  ///< log of integral(likelihood x prior) (Laplace): the improved-proposal weight
+  int evaluations = 0;        ///< refinement cost evaluations (each one pass over the points)
 };
 
 /// Correlates a scan's end points with a map over a grid of (dx, dy, dtheta)
