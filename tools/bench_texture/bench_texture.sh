@@ -71,10 +71,19 @@ run ramp "$out/ramp/data" truth_height trajectory="$truth_ramp" floor_method=hei
 run ramp "$out/ramp/data" slam_ransac floor_method=ransac
 run ramp "$out/ramp/data" slam_height floor_method=height
 
+
+cases="flat/truth_ransac flat/truth_height flat/slam_ransac ramp/truth_ransac ramp/truth_height ramp/slam_ransac ramp/slam_height"
+if [[ "$quick" != "--quick" ]]; then
+  simulate course "$course_ini"
+  run course "$out/course/data" truth_ransac trajectory="$out/course/data/ground_truth/trajectory.tum" stride=2
+  run course "$out/course/data" slam_ransac stride=2
+  run course "$out/course/data" slam_3d stride=2 export_3d=true
+  cases="$cases course/truth_ransac course/slam_ransac"
+fi
+
 {
   echo "{"
-  for c in flat/truth_ransac flat/truth_height flat/slam_ransac ramp/truth_ransac ramp/truth_height \
-           ramp/slam_ransac ramp/slam_height; do
+  for c in $cases; do
     echo "\"$c\": $(score "${c%/*}" "${c#*/}"),"
   done
   for c in ramp/truth_ransac ramp/truth_height ramp/slam_ransac ramp/slam_height; do
@@ -82,12 +91,6 @@ run ramp "$out/ramp/data" slam_height floor_method=height
   done
   echo "\"end\": null}"
 } >"$out/errors.json"
-
-if [[ "$quick" != "--quick" ]]; then
-  simulate course "$course_ini"
-  run course "$out/course/data" slam stride=2
-  run course "$out/course/data" slam_3d stride=2 export_3d=true
-fi
 
 python3 - "$out" <<'PY'
 import json, os, sys
@@ -100,7 +103,7 @@ for k, e in errors.items():
     print("%-22s %7d %8s %6.2f %.2f  (MAE there %.2f)" % (k, e["cells"], cov, e["mae"], e["best_shift_cells"],
                                                        e["mae_at_best_shift"]))
 bench = {"errors": errors}
-for case in ("slam", "slam_3d"):
+for case in ("slam_ransac", "slam_3d"):
     p = os.path.join(out, "course", case, "summary.json")
     if not os.path.exists(p):
         continue
