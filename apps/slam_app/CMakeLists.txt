@@ -17,3 +17,4 @@ slam_warnings(slam_app)
 
 slam_test(slam_app_options_test SOURCES option_table_test.cpp LIBS slam_app_lib)
 slam_test(slam_app_texture_stage_test SOURCES texture_stage_test.cpp LIBS slam_app_lib)
+slam_test(slam_app_slam_stage_test SOURCES slam_stage_test.cpp LIBS slam_app_lib)

@@ -140,6 +140,9 @@ void bind_slam_options(OptionTable& t, SlamStageOptions& o) {
   t.add("slam", "max_range", &f.map.max_range, "Longer returns clear free space up to here but add no hit (m).");
   t.add("slam", "invalid_clear_range", &f.map.invalid_clear_range,
         "Invalid / no-return beams clear free space this far (m); 0 = not at all.");
+  t.add("slam", "max_clear_range", &f.map.max_clear_range,
+        "No beam clears free space farther than this (m); 0 = up to max_range. Scan matching reads only "
+        "occupied cells, so this trades far free space in the map image for map-update time.");
   t.add("slam", "match_beam_spacing", &f.match.beam_min_spacing, "Scan matching: min spacing of used end points (m).");
   t.add("slam", "match_beam_stride", &f.match.beam_stride, "Scan matching: use at most every n-th beam.");
   t.add("slam", "match_max_range", &f.match.max_range, "Scan matching: ignore longer beams (m).");
@@ -178,6 +181,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
     if (o.snapshot_every > 0 && i % static_cast<std::size_t>(o.snapshot_every) == 0)
       write_snapshot(dir, i, slam, dead_reckoning);
     progress.update(i + 1);
+    if (o.after_scan) o.after_scan(slam.stats().scans);
   }
   progress.finish();
   result.trajectory = slam.best_trajectory();

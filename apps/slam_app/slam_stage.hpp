@@ -1,4 +1,6 @@
 #pragma once
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,9 @@ struct SlamStageOptions {
   int seed = 1;              ///< copied into filter.seed (the option table binds ints)
   int snapshot_every = 0;    ///< write snapshots/snapshot_<scan>.png every this many scans; 0 = off
   rbpf::RbpfOptions filter;  ///< every filter knob, with its defaults
+  /// Called after each scan the filter processed, with the scans done so far
+  /// (not an ini key: a hook for callers and tests).
+  std::function<void(std::size_t)> after_scan;
 };
 
 void bind_slam_options(OptionTable& table, SlamStageOptions& o);

@@ -1,6 +1,8 @@
 #include "slam/rbpf/scan_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace slam::rbpf {
 
@@ -18,6 +20,7 @@ ScanGeometry make_scan_geometry(const mrpt::obs::CObservation2DRangeScan& scan, 
   auto body = [&](double angle, double r) {
     return Point2f{static_cast<float>(sx + r * std::cos(angle)), static_cast<float>(sy + r * std::sin(angle))};
   };
+  const double clear = map.max_clear_range > 0 ? map.max_clear_range : std::numeric_limits<double>::infinity();
   const double min_spacing2 = match.beam_min_spacing * match.beam_min_spacing;
   const int stride = std::max(1, match.beam_stride);
   int since_kept = stride;
@@ -29,15 +32,15 @@ ScanGeometry make_scan_geometry(const mrpt::obs::CObservation2DRangeScan& scan, 
     const bool valid = scan.getScanRangeValidity(i) && std::isfinite(r) && r >= map.min_range;
     ++since_kept;
     if (!valid) {
-      g.free_ends.push_back(body(angle, map.invalid_clear_range));
+      g.free_ends.push_back(body(angle, std::min(clear, map.invalid_clear_range)));
       continue;
     }
     if (r > map.max_range) {
-      g.free_ends.push_back(body(angle, map.max_range));
+      g.free_ends.push_back(body(angle, std::min(clear, map.max_range)));
       continue;
     }
     // Free space stops one cell short of the hit so the wall cell is not cleared by the same beam.
-    g.free_ends.push_back(body(angle, std::max(0.0, r - map.resolution)));
+    g.free_ends.push_back(body(angle, std::min(clear, std::max(0.0, r - map.resolution))));
     const Point2f end = body(angle, r);
     g.hits.push_back(end);
     if (r <= match.max_range && since_kept >= stride) {

@@ -13,6 +13,10 @@ struct MapOptions {
   double min_range = 0.1;       ///< m; shorter returns are treated as invalid
   double max_range = 30.0;      ///< m; longer returns clear free space up to here but add no hit
   double invalid_clear_range = 0.0;  ///< m; invalid / no-return beams clear free space this far (0 = not at all)
+  /// m; no beam clears free space farther than this (0 = up to max_range). The
+  /// matcher reads only occupied evidence, so far free space only shapes the
+  /// map image; the fill cost grows with the square of this range.
+  double max_clear_range = 0.0;
 };
 
 /// Correlation scan matcher over a grid of (dx, dy, dtheta) offsets.
@@ -22,10 +26,10 @@ struct MatchOptions {
   double max_range = 20.0;        ///< m; longer beams are not used for matching (far points are noisy)
   double search_xy = 0.1;         ///< m; translation window (+-), searched in whole cells
   double search_theta = 0.03;     ///< rad; rotation window (+-)
-  double theta_step = 0.01;       ///< rad; rotation step of the window
+  double theta_step = 0.015;      ///< rad; rotation step of the window (the refinement resolves finer)
   bool blur = true;               ///< correlate with a 3x3-blurred map so near misses still count
   double beam_gain = 1.0;         ///< grid stage: log-likelihood of one beam ending in a fully occupied cell
-  int refine_iterations = 5;      ///< Gauss-Newton steps refining the best grid node below one cell
+  int refine_iterations = 3;      ///< Gauss-Newton steps refining the best grid node below one cell
   double beam_sigma = 0.3;        ///< refinement: std of (1 - evidence) per end point; smaller = sharper likelihood
 };
 
