@@ -66,9 +66,9 @@ void GridMap::add_span(int cy, int cx0, int cx1, int delta, int lo, int hi) {
     // (no copy), which saves both the clone and its memory.
     if (const Tile* t = tiles_[static_cast<std::size_t>(ty) * ntx_ + tx].get()) {
       const std::int16_t* cell = t->data() + row;
-      bool changes = false;
-      for (int i = i0; i < i1; ++i) changes |= cell[i] != sat;
-      if (!changes) continue;
+      unsigned diff = 0;  // an OR of XORs, which the compiler vectorises
+      for (int i = i0; i < i1; ++i) diff |= static_cast<std::uint16_t>(cell[i] ^ sat);
+      if (diff == 0) continue;
     }
     std::int16_t* cell = mutable_tile(tx, ty).data() + row;
     for (int i = i0; i < i1; ++i) cell[i] = static_cast<std::int16_t>(std::clamp(cell[i] + delta, lo, hi));

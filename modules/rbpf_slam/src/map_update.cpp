@@ -90,19 +90,24 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
     }
   }
 
-  // Hits, each cell once per scan.
-  thread_local std::vector<std::int64_t> cells;
-  cells.clear();
+  // Hits, each cell once per scan: an open-addressing set of the cells hit so
+  // far (a sort would cost more than the writes). The order of the writes does
+  // not matter: every cell is independent.
+  thread_local std::vector<std::uint64_t> seen;
+  std::size_t size = 1024;
+  while (size < 2 * scan.hits.size()) size *= 2;
+  constexpr std::uint64_t kEmpty = ~0ULL;
+  seen.assign(size, kEmpty);
   for (const auto& p : scan.hits) {
     const auto [u, w] = to_cell(p);
-    const std::int64_t cx = floor_int(u), cy = floor_int(w);
-    const std::int64_t key = (cy << 32) | (cx & 0xffffffff);
-    if (cells.empty() || cells.back() != key) cells.push_back(key);  // neighbouring beams often share a cell
-  }
-  std::sort(cells.begin(), cells.end());
-  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-  for (const std::int64_t k : cells) {
-    const int cy = static_cast<int>(k >> 32), cx = static_cast<int>(static_cast<std::int32_t>(k & 0xffffffff));
+    const int cx = floor_int(u), cy = floor_int(w);
+    // Key: both coordinates with the sign bit flipped; kEmpty would be cx = cy = INT_MAX.
+    const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy) ^ 0x80000000u) << 32) |
+                              (static_cast<std::uint32_t>(cx) ^ 0x80000000u);
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 40) & (size - 1);
+    while (seen[h] != kEmpty && seen[h] != key) h = (h + 1) & (size - 1);
+    if (seen[h] == key) continue;
+    seen[h] = key;
     map.add(cx, cy, hit, lo, hi);
   }
 }

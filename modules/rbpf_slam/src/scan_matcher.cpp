@@ -63,10 +63,15 @@ inline void interpolate(const GridMap& map, double u, double w, bool blur, doubl
     // One 4x4 read gives the four blurred corners; the binomial blur is separable.
     int h[4][2];
     const bool one_tile_x = ((x0 - 1) >> B) == ((x0 + 2) >> B);
+    int ty = std::numeric_limits<int>::min();
+    const GridMap::Tile* t = nullptr;
     for (int j = 0; j < 4; ++j) {
       const int cy = y0 - 1 + j;
       int r[4];
-      const GridMap::Tile* t = one_tile_x ? map.tile((x0 - 1) >> B, cy >> B) : nullptr;
+      if (one_tile_x && (cy >> B) != ty) {
+        ty = cy >> B;
+        t = map.tile((x0 - 1) >> B, ty);
+      }
       if (t) {
         const std::int16_t* row = t->data() + ((cy & (T - 1)) << B) + ((x0 - 1) & (T - 1));
         for (int i = 0; i < 4; ++i) r[i] = std::max<int>(0, row[i]);
