@@ -212,14 +212,18 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
   double cost = evaluate(x, H, grad, sum_r2);
   // Converged once the Gauss-Newton step would move less than 1 % of a cell
   // and 1e-4 rad: checked before evaluating it, so a converged match costs no
-  // further pass over the points. A step that does not lower the cost is halved.
+  // further pass over the points. Gauss-Newton overshoots on the peaked
+  // evidence profile of a wall (J^T J misses its curvature), so the step scale
+  // that last lowered the cost is where the next iteration starts (doubled
+  // after a first-try success); a step that does not lower the cost is halved.
   const double tol_xy = 0.01 * resolution_, tol_theta = 1e-4;
+  double scale = 1.0;
   for (int it = 0; it < options_.refine_iterations; ++it) {
-    Eigen::Vector3d delta = H.ldlt().solve(grad);
-    if (std::abs(delta[0]) + std::abs(delta[1]) < tol_xy && std::abs(delta[2]) < tol_theta) break;
+    const Eigen::Vector3d gn_step = H.ldlt().solve(grad);
+    if (std::abs(gn_step[0]) + std::abs(gn_step[1]) < tol_xy && std::abs(gn_step[2]) < tol_theta) break;
     bool accepted = false;
-    for (int halving = 0; halving < 4 && !accepted; ++halving, delta *= 0.5) {
-      const Eigen::Vector3d xn = (x + delta).cwiseMax(lo).cwiseMin(hi);  // stay in the searched window
+    for (int halving = 0; halving < 4 && !accepted; ++halving) {
+      const Eigen::Vector3d xn = (x + gn_step * scale).cwiseMax(lo).cwiseMin(hi);  // stay in the searched window
       Eigen::Matrix3d Hn;
       Eigen::Vector3d gn;
       double rn = 0;
@@ -231,6 +235,9 @@ MatchResult ScanMatcher::match(const GridMap& map, const std::vector<Point2f>& p
         sum_r2 = rn;
         cost = cn;
         accepted = true;
+        if (halving == 0) scale = std::min(1.0, 2 * scale);
+      } else {
+        scale *= 0.5;
       }
     }
     if (!accepted) break;
