@@ -227,6 +227,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   j.key("map").begin_object();
   j.field("resolution", g.resolution).field("width", double(g.width)).field("height", double(g.height));
   j.field("origin_x", g.origin_x).field("origin_y", g.origin_y).field("tiles", double(map.allocated_tiles()));
+  j.field("all_particles_mib", double(slam.map_memory_bytes()) / (1024.0 * 1024.0));
   j.end_object();
   result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   j.field("seconds", result.seconds);

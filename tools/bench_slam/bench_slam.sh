@@ -34,6 +34,9 @@ if [ ! -f "$data/ground_truth/lidar.tum" ]; then
   "$build/tools/slam_sim/slam_sim" --ini "$root/config/sim/$world.ini" --out "$data" >&2
 fi
 gt="$data/ground_truth/lidar.tum"
+dataset=$(awk -F= '/^\[/ {sec = $0} sec == "[world]" && $1 ~ /^ *dataset *$/ {gsub(/[ \t]/, "", $2); print $2; exit}' \
+  "$root/config/sim/$world.ini")
+dataset="${dataset:-20}"
 ate() {  # aligned ATE RMSE (m) of a TUM file
   "$build/tools/slam_eval/slam_eval" --estimate "$1" --ground-truth "$gt" | awk '/aligned  :/ {print $4; exit}'
 }
@@ -45,7 +48,7 @@ run() {  # name, then --set overrides
   local best="" k
   for ((k = 0; k < repeat; k++)); do
     /usr/bin/time -f "%e %U %S %M" -o "$dir.time.$k" "$build/apps/slam_app/slam_app" --ini "$root/config/demo.ini" \
-      --quiet --set "input.path=$data" --set input.use_camera=false "${sets[@]}" --out "$dir"
+      --quiet --set "input.path=$data" --set "input.dataset=$dataset" --set input.use_camera=false "${sets[@]}" --out "$dir"
     if [ -z "$best" ] || awk -v a="$(cut -d' ' -f1 "$dir.time.$k")" -v b="$(cut -d' ' -f1 "$best")" 'BEGIN{exit !(a < b)}'; then
       best="$dir.time.$k"
     fi
@@ -77,7 +80,7 @@ if [ "$mrpt" = 1 ]; then
     # The same data as an action-observation rawlog: odometry at the scan
     # stamps from the encoders and the IMU, as slam_app computes it.
     rawlog="$out/${world}.rawlog"
-    [ -f "$rawlog" ] || "$build/tools/log2rawlog/log2rawlog" --ece276a "$data" --dataset 20 --lidar-x 0.30 \
+    [ -f "$rawlog" ] || "$build/tools/log2rawlog/log2rawlog" --ece276a "$data" --dataset "$dataset" --lidar-x 0.30 \
       --out "$rawlog" >&2
     if SLAM_BUILD_DIR="$build" "$root/tools/baseline/mrpt_rbpf_slam.sh" --rawlog "$rawlog" --out "$out/mrpt" \
         --particles "$mrpt_particles" >/dev/null 2>"$out/mrpt.err"; then

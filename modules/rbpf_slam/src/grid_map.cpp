@@ -102,6 +102,11 @@ std::size_t GridMap::unique_tiles() const {
       std::count_if(tiles_.begin(), tiles_.end(), [](const auto& p) { return p && p.use_count() == 1; }));
 }
 
+void GridMap::collect_tiles(std::vector<const Tile*>& out) const {
+  for (const auto& p : tiles_)
+    if (p) out.push_back(p.get());
+}
+
 mrpt::maps::COccupancyGridMap2D GridMap::to_mrpt() const {
   mrpt::maps::COccupancyGridMap2D m;
   int cx0 = 0, cy0 = 0, cx1 = 1, cy1 = 1;

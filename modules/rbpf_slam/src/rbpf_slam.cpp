@@ -206,6 +206,19 @@ std::vector<odometry::TimedPose> RbpfSlam::best_trajectory() const {
   return out;
 }
 
+std::size_t RbpfSlam::map_memory_bytes() const {
+  std::vector<const GridMap::Tile*> tiles;
+  std::size_t tables = shared_map_.table_bytes();
+  shared_map_.collect_tiles(tiles);
+  for (const auto& p : particles_) {
+    p.map.collect_tiles(tiles);
+    tables += p.map.table_bytes();
+  }
+  std::sort(tiles.begin(), tiles.end());
+  tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+  return tiles.size() * sizeof(GridMap::Tile) + tables;
+}
+
 std::vector<mrpt::poses::CPose2D> RbpfSlam::particle_poses() const {
   std::vector<mrpt::poses::CPose2D> out;
   out.reserve(particles_.size());

@@ -161,6 +161,18 @@ TEST(RbpfSlam, SingleMapModeRunsAndExposesParticles) {
   EXPECT_GT(slam.best_map().allocated_tiles(), 10u);
 }
 
+TEST(RbpfSlam, ParticlesShareMostMapTiles) {
+  auto truth = test::loop_path();
+  truth.resize(80);
+  const auto world = test::synthetic_room();
+  RbpfSlam slam(small_options(), odometry::MotionNoise{});
+  for (std::size_t k = 0; k < truth.size(); ++k) slam.process({0.1 * k, truth[k], test::synthetic_scan(world, truth[k])});
+  const std::size_t one = slam.best_map().allocated_tiles() * sizeof(GridMap::Tile);
+  const std::size_t all = slam.map_memory_bytes();
+  EXPECT_GT(all, one);  // the particles' maps differ somewhat...
+  EXPECT_LT(all, 5 * one);  // ...but 10 particles cost far less than 10 maps: copy-on-write tiles
+}
+
 TEST(RbpfSlam, RejectsBadOptionsAndInput) {
   RbpfOptions o;
   o.particles = 0;

@@ -59,6 +59,10 @@ class GridMap {
   std::size_t allocated_tiles() const;
   /// Tiles this map shares with no other map (cloned on its own writes).
   std::size_t unique_tiles() const;
+  /// Appends the address of every allocated tile (to count distinct tiles over many maps).
+  void collect_tiles(std::vector<const Tile*>& out) const;
+  /// Bytes of this map's tile-pointer table.
+  std::size_t table_bytes() const { return tiles_.capacity() * sizeof(tiles_[0]); }
 
   /// MRPT export over the allocated area (cell value = probability of free, MRPT's convention).
   mrpt::maps::COccupancyGridMap2D to_mrpt() const;

@@ -63,6 +63,9 @@ class RbpfSlam {
   /// The particle set as an MRPT pose PDF (poses and log-weights).
   mrpt::poses::CPosePDFParticles particles() const;
   const FilterStats& stats() const { return stats_; }
+  /// Memory of all particles' maps now: distinct tiles (shared ones counted
+  /// once) plus every map's tile-pointer table.
+  std::size_t map_memory_bytes() const;
   const RbpfOptions& options() const { return options_; }
 
  private:
