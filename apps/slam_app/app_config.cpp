@@ -27,6 +27,9 @@ OptionTable AppConfig::table() {
   t.add("carmen", "fov_deg", &carmen.fov_deg, "Field of view of FLASER/RLASER scans (n beams span it).");
   t.add_choice("carmen", "odometry", &carmen.odometry, {"odom", "laser"},
                "Odometry at each scan: ODOM lines interpolated at the scan stamp, or the FLASER line's pose.");
+  t.add("carmen", "repair_reversing", &carmen.repair_reversing,
+        "ODOM increments that move forward while the line's velocity is negative (an integrator that lost the "
+        "sign) are reversed before use.");
 
   t.describe_section("odometry", "Encoders + IMU to motion (ECE276A).");
   t.add("odometry", "meters_per_tick", &odometry.meters_per_tick, "Wheel travel per encoder tick.");

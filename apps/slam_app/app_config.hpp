@@ -27,6 +27,7 @@ struct RobotOptions {
 struct CarmenInputOptions {
   double fov_deg = 180;
   std::string odometry = "odom";  ///< odom: ODOM lines interpolated at scan stamps; laser: the FLASER pose
+  bool repair_reversing = true;   ///< reverse ODOM increments that move forward while the velocity is negative
 };
 
 struct OutputOptions {

@@ -63,8 +63,12 @@ io::SensorLog load_log(const AppConfig& c) {
 // The odometry pose at each scan: from the platform's ODOM reports
 // interpolated at the scan stamp (they can lead the pose stored with the
 // scan, as in the derived FR079 and ACES logs), or the pose stored with it.
-std::vector<odometry::TimedPose> odometry_at_scans(const io::SensorLog& log, bool prefer_reports) {
-  const auto reports = odometry::from_odometry_observations(log);
+std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing) {
+  std::size_t repaired = 0;
+  const auto reports = odometry::from_odometry_observations(log, repair_reversing, &repaired);
+  if (repaired > 0)
+    log.warnings.push_back(log.source + ": " + std::to_string(repaired) +
+                           " odometry increments moved forward while the velocity was negative; reversed them");
   std::vector<odometry::TimedPose> out;
   out.reserve(log.scans.size());
   const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
@@ -128,7 +132,6 @@ void Pipeline::run() {
   io::SensorLog log = load_log(c);
   clip(log, c.input.max_seconds);
   stages.field("load_s", seconds_since(t0));
-  for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
   // without lidar; dead_reckoning holds the odometry pose at each of those stamps.
@@ -150,11 +153,13 @@ void Pipeline::run() {
     }
   } else {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
-    dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom");
+    dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }
   stages.field("odometry_s", seconds_since(t0));
+  if (!c.quiet)
+    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
   std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
   SlamStageResult slam;
   const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();

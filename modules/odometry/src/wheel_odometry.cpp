@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "slam/odometry/motion_model.hpp"
@@ -142,11 +143,35 @@ mrpt::poses::CPose2D interpolate(const std::vector<TimedPose>& tr, double t) {
           mrpt::math::wrapToPi(a.pose.phi() + f * dphi)};
 }
 
-std::vector<TimedPose> from_odometry_observations(const io::SensorLog& log) {
+std::vector<TimedPose> from_odometry_observations(const io::SensorLog& log, bool repair_reversing,
+                                                  std::size_t* repaired) {
+  struct Report {
+    TimedPose pose;
+    double forward_velocity;  // NaN when the report has none
+  };
+  std::vector<Report> reports;
+  reports.reserve(log.odometry.size());
+  for (const auto& o : log.odometry)
+    reports.push_back({{io::to_seconds(o->timestamp), o->odometry},
+                       o->hasVelocities ? o->velocityLocal.vx : std::numeric_limits<double>::quiet_NaN()});
+  std::stable_sort(reports.begin(), reports.end(),
+                   [](const Report& a, const Report& b) { return a.pose.t < b.pose.t; });
   std::vector<TimedPose> out;
-  out.reserve(log.odometry.size());
-  for (const auto& o : log.odometry) out.push_back({io::to_seconds(o->timestamp), o->odometry});
-  std::stable_sort(out.begin(), out.end(), [](const TimedPose& a, const TimedPose& b) { return a.t < b.t; });
+  out.reserve(reports.size());
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    if (i == 0 || !repair_reversing) {
+      out.push_back(reports[i].pose);
+      continue;
+    }
+    mrpt::poses::CPose2D step = reports[i].pose.pose - reports[i - 1].pose.pose;
+    if (reports[i].forward_velocity < 0 && step.x() > 0) {
+      step = mrpt::poses::CPose2D(-step.x(), -step.y(), step.phi());
+      ++changed;
+    }
+    out.push_back({reports[i].pose.t, out.back().pose + step});
+  }
+  if (repaired) *repaired = changed;
   return out;
 }
 

@@ -138,3 +138,26 @@ TEST_P(RealDeadReckoning, MatchesIndependentComputation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sets, RealDeadReckoning, ::testing::Values(20, 21));
+
+TEST(WheelOdometry, RepairsIncrementsThatLostTheReverseSign) {
+  // Driving backwards along -x at 0.5 m/s, reported by an integrator that lost the
+  // sign: the poses advance along +x while the velocity says -0.5 m/s.
+  io::SensorLog log;
+  for (int i = 0; i < 5; ++i) {
+    auto o = mrpt::obs::CObservationOdometry::Create();
+    o->timestamp = io::from_seconds(10.0 + i);
+    o->odometry = mrpt::poses::CPose2D(0.5 * i, 0, 0);
+    o->hasVelocities = true;
+    o->velocityLocal = mrpt::math::TTwist2D(i == 0 ? 0.0 : -0.5, 0, 0);
+    log.odometry.push_back(o);
+  }
+  std::size_t repaired = 0;
+  const auto fixed = odometry::from_odometry_observations(log, true, &repaired);
+  EXPECT_EQ(repaired, 4u);
+  EXPECT_NEAR(fixed.back().pose.x(), -2.0, 1e-12);
+  // Off, or with a velocity that agrees with the motion, nothing changes.
+  EXPECT_NEAR(odometry::from_odometry_observations(log).back().pose.x(), 2.0, 1e-12);
+  for (auto& o : log.odometry) o->velocityLocal.vx = 0.5;
+  EXPECT_NEAR(odometry::from_odometry_observations(log, true, &repaired).back().pose.x(), 2.0, 1e-12);
+  EXPECT_EQ(repaired, 0u);
+}

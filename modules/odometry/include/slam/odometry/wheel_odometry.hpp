@@ -53,7 +53,15 @@ double path_length(const std::vector<MotionStep>& steps);
 mrpt::poses::CPose2D interpolate(const std::vector<TimedPose>& trajectory, double t);
 
 /// Odometry poses from the platform's own reports (CARMEN ODOM lines,
-/// rawlog odometry) as a trajectory.
-std::vector<TimedPose> from_odometry_observations(const io::SensorLog& log);
+/// rawlog odometry) as a trajectory, in time order.
+///
+/// With `repair_reversing`, an increment whose report says the robot drove
+/// backwards (forward velocity < 0) while its pose moved forward is taken to
+/// come from an integrator that lost the sign (as in the derived FR079 log):
+/// its translation is reversed and the poses after it re-integrated. Reports
+/// that agree with their velocity, or carry none, are left alone.
+/// `repaired` counts the increments changed.
+std::vector<TimedPose> from_odometry_observations(const io::SensorLog& log, bool repair_reversing = false,
+                                                  std::size_t* repaired = nullptr);
 
 }  // namespace slam::odometry
