@@ -14,6 +14,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
+#include "slam/rbpf/map_update.hpp"
 #include "texture_stage.hpp"
 
 namespace slam::app {
@@ -175,6 +176,14 @@ void Pipeline::run() {
     refined = run_refine_stage(c.refine, log, estimate);
     estimate = refined.trajectory;
     stages.field("refine_s", refined.seconds);
+    // The filter's map belongs to its own trajectory: rebuild it on the refined one.
+    const auto t_map = Clock::now();
+    std::vector<mrpt::poses::CPose2D> poses;
+    for (const auto& p : estimate) poses.push_back(p.pose);
+    const auto& f = c.slam.filter;
+    const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
+    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
+    stages.field("refined_map_s", seconds_since(t_map));
   }
 
   // Outputs.

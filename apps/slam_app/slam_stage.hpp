@@ -9,6 +9,7 @@
 #include "slam/io/sensor_log.hpp"
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "slam/rbpf/grid_map.hpp"
 #include "slam/rbpf/options.hpp"
 
 namespace slam::app {
@@ -38,6 +39,13 @@ struct SlamStageResult {
 /// estimated path in red, dead reckoning in blue), map.pgm + map.yaml
 /// (map_server), map.gridmap (MRPT COccupancyGridMap2D, gz), trajectory_online.tum
 /// and, when enabled, snapshots/.
+/// Writes map.png (the map, `estimate` in red, `dead_reckoning` in blue),
+/// map.pgm + map.yaml (map_server) and map.gridmap (MRPT, gz) into `dir`;
+/// returns where the images lie in the world.
+io::GeoRef write_map_outputs(const std::string& dir, const rbpf::GridMap& map,
+                             const std::vector<odometry::TimedPose>& dead_reckoning,
+                             const std::vector<odometry::TimedPose>& estimate);
+
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
                                const std::string& dir, bool quiet);

@@ -1,5 +1,8 @@
 #include "slam/rbpf/map_update.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -110,6 +113,23 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
     seen[h] = key;
     map.add(cx, cy, hit, lo, hi);
   }
+}
+
+GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
+                            const std::vector<mrpt::poses::CPose2D>& poses, const MapOptions& map,
+                            const MatchOptions& match, double min_distance, double min_angle) {
+  if (scans.size() != poses.size()) throw std::invalid_argument("map_from_trajectory: one pose per scan is needed");
+  GridMap grid(map.resolution);
+  const mrpt::poses::CPose2D* last = nullptr;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (last) {
+      const mrpt::poses::CPose2D d = poses[i] - *last;
+      if (std::hypot(d.x(), d.y()) < min_distance && std::abs(d.phi()) < min_angle) continue;
+    }
+    insert_scan(grid, make_scan_geometry(*scans[i], map, match), poses[i], map);
+    last = &poses[i];
+  }
+  return grid;
 }
 
 }  // namespace slam::rbpf

@@ -1,5 +1,8 @@
 #pragma once
+#include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose2D.h>
+
+#include <vector>
 
 #include "slam/rbpf/grid_map.hpp"
 #include "slam/rbpf/options.hpp"
@@ -13,5 +16,12 @@ namespace slam::rbpf {
 /// Filling the visible polygon by scan lines visits each cell once, which is
 /// far cheaper than casting 1 000 rays that overlap near the robot.
 void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPose2D& pose, const MapOptions& options);
+
+/// A map built from known poses (e.g. a refined trajectory): scan i is
+/// inserted at poses[i] whenever the robot moved `min_distance` or turned
+/// `min_angle` since the last inserted scan, as the filter inserts them.
+GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
+                            const std::vector<mrpt::poses::CPose2D>& poses, const MapOptions& map,
+                            const MatchOptions& match, double min_distance, double min_angle);
 
 }  // namespace slam::rbpf
