@@ -98,7 +98,10 @@ int main(int argc, char** argv) {
     std::vector<mrpt::poses::CPose2D> poses = log.scan_odometry;
     if (odometry == "odom") {
       if (log.odometry.empty()) slam::io::fail(carmen.path, "--odometry odom: the log has no ODOM lines");
-      const auto trajectory = slam::odometry::from_odometry_observations(log);
+      // The same repair as slam_app's [carmen] repair_reversing, so both see the same odometry.
+      std::size_t repaired = 0;
+      const auto trajectory = slam::odometry::from_odometry_observations(log, true, &repaired);
+      if (repaired) std::fprintf(stderr, "warning: reversed %zu ODOM increments that lost the reverse sign\n", repaired);
       poses.clear();
       for (const auto& s : log.scans)
         poses.push_back(slam::odometry::interpolate(trajectory, slam::io::to_seconds(s->timestamp)));
