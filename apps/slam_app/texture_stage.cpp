@@ -156,6 +156,8 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   j.end_object();
   j.field("frames_s", s.frames_seconds)
       .field("frames_per_s", s.frames_seconds > 0 ? double(s.frames) / s.frames_seconds : 0.0)
+      .field("frames_cpu_s", s.frames_cpu_seconds)
+      .field("cpu_ms_per_frame", s.frames > 0 ? 1000.0 * s.frames_cpu_seconds / double(s.frames) : 0.0)
       .field("write_2d_s", write_2d_s);
   j.field("export_3d", o.export_3d);
   if (o.export_3d) {

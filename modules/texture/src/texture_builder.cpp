@@ -1,6 +1,7 @@
 #include "slam/texture/texture_builder.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <condition_variable>
 #include <exception>
 #include <filesystem>
@@ -10,12 +11,20 @@
 
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/texture/fast_png.hpp"
 
 namespace slam::texture {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// CPU time of the calling thread (s).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Sample {
   long cell;
@@ -29,29 +38,43 @@ struct FrameResult {
   bool floor_found = false;
   std::vector<ColorPoint> floor_world, cloud_world;  // export_3d only
   CameraRays rays;                                   // export_3d only
+  double cpu_seconds = 0;                            // of process_frame on its worker
 };
 
-std::vector<ColorPoint> to_world(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& pose) {
-  std::vector<ColorPoint> out = body;
-  for (auto& p : out) {
-    const auto w = pose.composePoint(mrpt::math::TPoint3D(p.x, p.y, p.z));
-    p.x = static_cast<float>(w.x);
-    p.y = static_cast<float>(w.y);
-    p.z = static_cast<float>(w.z);
+/// Body to world in place, with the pose's rotation applied by hand (hot path).
+void to_world_in_place(std::vector<ColorPoint>& points, const mrpt::poses::CPose3D& pose) {
+  const auto& R = pose.getRotationMatrix();
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2),
+               r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const double tx = pose.x(), ty = pose.y(), tz = pose.z();
+  for (auto& p : points) {
+    const double x = p.x, y = p.y, z = p.z;
+    p.x = static_cast<float>(r00 * x + r01 * y + r02 * z + tx);
+    p.y = static_cast<float>(r10 * x + r11 * y + r12 * z + ty);
+    p.z = static_cast<float>(r20 * x + r21 * y + r22 * z + tz);
   }
-  return out;
+}
+
+std::vector<ColorPoint> to_world(std::vector<ColorPoint> body, const mrpt::poses::CPose3D& pose) {
+  to_world_in_place(body, pose);
+  return body;
 }
 
 FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map) {
-  const auto disparity = io::read_depth_png(job.disparity_path);
+  const double cpu0 = thread_cpu_seconds();
+  // Per-thread images: their buffers are reused from frame to frame.
+  thread_local io::DepthImage16 disparity;
+  thread_local io::ColorImage rgb;
+  read_depth_frame(job.disparity_path, disparity);
   if (disparity.width != o.kinect.width || disparity.height != o.kinect.height)
     io::fail(job.disparity_path, "disparity image is " + std::to_string(disparity.width) + "x" +
                                      std::to_string(disparity.height) + ", expected " +
                                      std::to_string(o.kinect.width) + "x" + std::to_string(o.kinect.height));
-  const auto rgb = io::read_color_png(job.rgb_path);
+  read_color_frame(job.rgb_path, rgb);
   FrameResult r;
   const auto body = body_cloud(disparity, rgb, o.kinect, o.cloud, &r.cloud);
-  const auto floor = to_world(select_floor(body, job.body_in_world, o.floor), job.body_in_world);
+  auto floor = select_floor(body, job.body_in_world, o.floor);
+  to_world_in_place(floor, job.body_in_world);
   r.floor_found = !floor.empty();
   r.samples.reserve(floor.size());
   for (const auto& p : floor) {
@@ -68,6 +91,7 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
     r.rays = cast_camera_rays(voxel_downsample(r.cloud_world, o.octomap.resolution), {cam.x(), cam.y(), cam.z()},
                               o.octomap);
   }
+  r.cpu_seconds = thread_cpu_seconds() - cpu0;
   return r;
 }
 
@@ -166,6 +190,7 @@ void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::fu
   ordered_parallel<FrameResult>(
       jobs.size(), options_.threads, stop, [&](std::size_t i) { return process_frame(jobs[i], options_, map_); },
       [&](std::size_t, FrameResult& r) {
+        const double cpu0 = thread_cpu_seconds();
         for (const auto& s : r.samples) map_.add(s.cell, s.r, s.g, s.b, s.weight);
         ++stats_.frames;
         stats_.frames_without_floor += !r.floor_found;
@@ -178,6 +203,7 @@ void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::fu
           scene_->octomap.insert(r.rays);
           stats_.export_3d_seconds += seconds_since(t3);
         }
+        stats_.frames_cpu_seconds += r.cpu_seconds + (thread_cpu_seconds() - cpu0);
         if (progress) progress(++done);
       });
   stats_.frames_seconds += seconds_since(t0);

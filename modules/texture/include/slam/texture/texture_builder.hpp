@@ -43,6 +43,7 @@ struct TextureStats {
   std::size_t lidar_scans = 0;          ///< scans inserted into map.bt
   double frames_seconds = 0;            ///< wall time of add_frames, including the 3-D share
   double export_3d_seconds = 0;         ///< of which the 3-D gathering (clouds, octrees) on the merging thread
+  double frames_cpu_seconds = 0;        ///< CPU time of add_frames summed over its threads (decode, fit, merge)
 };
 
 /// Textures the floor from RGB-D frames: per frame (in parallel) load the
