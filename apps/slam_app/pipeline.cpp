@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "json.hpp"
+#include "trajectory_output.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
@@ -104,21 +105,6 @@ void clip(io::SensorLog& log, double max_seconds) {
   } else {
     keep(log.scans, [](const auto& m) { return io::to_seconds(m->timestamp); });
   }
-}
-
-std::vector<io::TumPose> to_tum(const std::vector<odometry::TimedPose>& path) {
-  std::vector<io::TumPose> out;
-  out.reserve(path.size());
-  for (const auto& p : path) out.push_back({p.t, mrpt::poses::CPose3D(p.pose)});
-  return out;
-}
-
-io::Polyline polyline(const std::vector<odometry::TimedPose>& path, std::array<std::uint8_t, 3> rgb, int thickness) {
-  io::Polyline l;
-  l.rgb = rgb;
-  l.thickness = thickness;
-  for (const auto& p : path) l.xy.emplace_back(p.pose.x(), p.pose.y());
-  return l;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "json.hpp"
+#include "trajectory_output.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
 #include "slam/io/atomic_file.hpp"
@@ -22,21 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::vector<io::TumPose> to_tum(const std::vector<odometry::TimedPose>& path) {
-  std::vector<io::TumPose> out;
-  out.reserve(path.size());
-  for (const auto& p : path) out.push_back({p.t, mrpt::poses::CPose3D(p.pose)});
-  return out;
-}
-
-io::Polyline polyline(const std::vector<odometry::TimedPose>& path, std::array<std::uint8_t, 3> rgb) {
-  io::Polyline l;
-  l.rgb = rgb;
-  l.thickness = 1;
-  for (const auto& p : path) l.xy.emplace_back(p.pose.x(), p.pose.y());
-  return l;
-}
 
 io::GeoRef georef(const rbpf::GridMap& map) {
   io::GeoRef g;
