@@ -9,7 +9,7 @@ packages=(
   libmrpt-config-dev libmrpt-slam-dev libmrpt-io-dev libmrpt-system-dev
   libmrpt-graphslam-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
-  libgtest-dev libzip-dev zlib1g-dev
+  libgtest-dev libzip-dev zlib1g-dev libdeflate-dev
 )
 # Optional extras: the MRPT baseline for benchmarks (--with-baseline) and
 # clang for the fuzz targets (--with-fuzz).
