@@ -9,33 +9,37 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace slam::texture {
 namespace {
 
-std::vector<ColorPoint> by_height(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& pose,
-                                  double threshold) {
-  std::vector<ColorPoint> out;
+void by_height(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& pose, double threshold,
+               std::vector<ColorPoint>& out) {
   for (const auto& p : body) {
     const auto w = pose.composePoint(mrpt::math::TPoint3D(p.x, p.y, p.z));
     if (std::abs(w.z) < threshold) out.push_back(p);
   }
-  return out;
 }
 
 FloorPlane fit_plane(const std::vector<ColorPoint>& body, const FloorOptions& o) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr band(new pcl::PointCloud<pcl::PointXYZ>);
-  std::size_t in_band = 0;
-  for (const auto& p : body)
-    if (std::abs(p.z) < o.band) ++in_band;
+  // One pass finds the band; its indices are kept per thread (no per-frame allocation).
+  thread_local std::vector<std::uint32_t> in_band;
+  in_band.clear();
+  for (std::size_t i = 0; i < body.size(); ++i)
+    if (std::abs(body[i].z) < o.band) in_band.push_back(static_cast<std::uint32_t>(i));
   FloorPlane plane;
-  if (in_band < static_cast<std::size_t>(std::max(3, o.min_inliers))) return plane;
+  if (in_band.size() < static_cast<std::size_t>(std::max(3, o.min_inliers))) return plane;
   // An even subsample of the band bounds the fit's cost; inliers are counted on all points afterwards.
-  const std::size_t step = std::max<std::size_t>(1, in_band / static_cast<std::size_t>(std::max(3, o.fit_sample)));
-  std::size_t k = 0;
-  for (const auto& p : body)
-    if (std::abs(p.z) < o.band && (k++ % step) == 0) band->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  const std::size_t step =
+      std::max<std::size_t>(1, in_band.size() / static_cast<std::size_t>(std::max(3, o.fit_sample)));
+  pcl::PointCloud<pcl::PointXYZ>::Ptr band(new pcl::PointCloud<pcl::PointXYZ>);
+  band->reserve(in_band.size() / step + 1);
+  for (std::size_t k = 0; k < in_band.size(); k += step) {
+    const auto& p = body[in_band[k]];
+    band->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  }
 
   // RANSAC reports degenerate samples ("too similar or collinear") as errors on
   // stderr, hundreds per run; they are normal here, so PCL is told to be quiet.
@@ -74,12 +78,20 @@ FloorPlane fit_plane(const std::vector<ColorPoint>& body, const FloorOptions& o)
 
 std::vector<ColorPoint> select_floor(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
                                      const FloorOptions& o, FloorPlane* plane_out) {
-  if (o.method == "height") return by_height(body, body_in_world, o.height_threshold);
+  std::vector<ColorPoint> out;
+  select_floor(body, body_in_world, o, out, plane_out);
+  return out;
+}
+
+void select_floor(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
+                  const FloorOptions& o, std::vector<ColorPoint>& out, FloorPlane* plane_out) {
+  out.clear();
+  if (o.method == "height") return by_height(body, body_in_world, o.height_threshold, out);
   if (o.method != "ransac") throw std::invalid_argument("floor method must be ransac or height, not " + o.method);
   const FloorPlane plane = fit_plane(body, o);
   if (plane_out) *plane_out = plane;
-  std::vector<ColorPoint> out;
-  if (!plane.found) return out;
+  if (!plane.found) return;
+  out.reserve(body.size());
   for (const auto& p : body) {
     const double dist = plane.nx * p.x + plane.ny * p.y + plane.nz * p.z + plane.d;
     if (std::abs(dist) >= o.distance) continue;
@@ -90,7 +102,6 @@ std::vector<ColorPoint> select_floor(const std::vector<ColorPoint>& body, const 
     out.push_back(q);
   }
   if (out.size() < static_cast<std::size_t>(o.min_inliers)) out.clear();
-  return out;
 }
 
 }  // namespace slam::texture

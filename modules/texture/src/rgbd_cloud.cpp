@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace slam::texture {
 
@@ -16,6 +17,13 @@ void CloudStats::add(const CloudStats& o) {
 
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
                                    const KinectModel& k, const CloudOptions& o, CloudStats* stats) {
+  std::vector<ColorPoint> out;
+  body_cloud(disparity, rgb, k, o, out, stats);
+  return out;
+}
+
+void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& k,
+                const CloudOptions& o, std::vector<ColorPoint>& out, CloudStats* stats) {
   if (disparity.width != k.width || disparity.height != k.height)
     throw std::invalid_argument("disparity image is " + std::to_string(disparity.width) + "x" +
                                 std::to_string(disparity.height) + ", the Kinect model expects " +
@@ -26,16 +34,42 @@ std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::
   const auto& rot = pose.getRotationMatrix();
   const double tx = pose.x(), ty = pose.y(), tz = pose.z();
 
+  // Per-pixel constants: the same expressions as KinectModel's, evaluated once.
+  // Disparities are 11-bit; larger values (none in Kinect data) take the slow path.
+  struct DisparityEntry {
+    double dd, depth;
+  };
+  static const std::vector<DisparityEntry> by_disparity = [] {
+    std::vector<DisparityEntry> t(2048);
+    for (std::size_t d = 0; d < t.size(); ++d) {
+      t[d].dd = KinectModel::dd_of_disparity(static_cast<double>(d));
+      t[d].depth = 1.03 / t[d].dd;
+    }
+    return t;
+  }();
+  thread_local std::vector<double> col_factor;
+  col_factor.resize(static_cast<std::size_t>(k.width));
+  for (int i = 0; i < k.width; i += stride) col_factor[static_cast<std::size_t>(i)] = (i - k.cx) / k.fx;
+
   CloudStats s;
-  std::vector<ColorPoint> out;
+  out.clear();
   out.reserve(static_cast<std::size_t>(k.width / stride + 1) * (k.height / stride + 1));
   for (int j = 0; j < k.height; j += stride) {
     const double row_rgb = KinectModel::rgb_row(j);
     const long jr = std::lround(row_rgb);
+    const double row_factor = (j - k.cy) / k.fy;
+    const std::uint16_t* drow = &disparity.pixels[static_cast<std::size_t>(j) * disparity.width];
     for (int i = 0; i < k.width; i += stride) {
       ++s.pixels;
-      const double dd = KinectModel::dd_of_disparity(disparity.at(i, j));
-      const double depth = 1.03 / dd;
+      const std::uint16_t d = drow[i];
+      double dd, depth;
+      if (d < by_disparity.size()) {
+        dd = by_disparity[d].dd;
+        depth = by_disparity[d].depth;
+      } else {
+        dd = KinectModel::dd_of_disparity(d);
+        depth = 1.03 / dd;
+      }
       if (!(dd > 0) || !std::isfinite(depth)) {
         ++s.invalid_disparity;
         continue;
@@ -49,7 +83,7 @@ std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::
         ++s.outside_rgb;
         continue;
       }
-      const auto q = k.back_project(i, j, depth);
+      const mrpt::math::TPoint3D q(col_factor[static_cast<std::size_t>(i)] * depth, row_factor * depth, depth);
       ColorPoint p;
       p.x = static_cast<float>(rot(0, 0) * q.x + rot(0, 1) * q.y + rot(0, 2) * q.z + tx);
       p.y = static_cast<float>(rot(1, 0) * q.x + rot(1, 1) * q.y + rot(1, 2) * q.z + ty);
@@ -64,7 +98,6 @@ std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::
   }
   s.points = out.size();
   if (stats) stats->add(s);
-  return out;
 }
 
 }  // namespace slam::texture

@@ -72,8 +72,9 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
                                      std::to_string(o.kinect.width) + "x" + std::to_string(o.kinect.height));
   read_color_frame(job.rgb_path, rgb);
   FrameResult r;
-  const auto body = body_cloud(disparity, rgb, o.kinect, o.cloud, &r.cloud);
-  auto floor = select_floor(body, job.body_in_world, o.floor);
+  thread_local std::vector<ColorPoint> body, floor;
+  body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud);
+  select_floor(body, job.body_in_world, o.floor, floor);
   to_world_in_place(floor, job.body_in_world);
   r.floor_found = !floor.empty();
   r.samples.reserve(floor.size());

@@ -35,5 +35,8 @@ struct FloorPlane {
 /// with height they are returned unchanged. Deterministic.
 std::vector<ColorPoint> select_floor(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
                                      const FloorOptions& options, FloorPlane* plane = nullptr);
+/// The same into `out` (cleared first), so that a caller can reuse its buffer.
+void select_floor(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
+                  const FloorOptions& options, std::vector<ColorPoint>& out, FloorPlane* plane = nullptr);
 
 }  // namespace slam::texture

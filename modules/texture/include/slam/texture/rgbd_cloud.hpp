@@ -38,5 +38,8 @@ struct CloudStats {
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
                                    const KinectModel& kinect, const CloudOptions& options,
                                    CloudStats* stats = nullptr);
+/// The same into `out` (cleared first), so that a caller can reuse its buffer.
+void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& kinect,
+                const CloudOptions& options, std::vector<ColorPoint>& out, CloudStats* stats = nullptr);
 
 }  // namespace slam::texture
