@@ -76,6 +76,8 @@ FloorPlane fit_plane(const std::vector<ColorPoint>& body, const FloorOptions& o)
 
 }  // namespace
 
+FloorPlane fit_floor_plane(const std::vector<ColorPoint>& body, const FloorOptions& o) { return fit_plane(body, o); }
+
 std::vector<ColorPoint> select_floor(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
                                      const FloorOptions& o, FloorPlane* plane_out) {
   std::vector<ColorPoint> out;

@@ -74,16 +74,44 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   FrameResult r;
   thread_local std::vector<ColorPoint> body, floor;
   body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud);
+  const auto& R = job.body_in_world.getRotationMatrix();
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double tx = job.body_in_world.x(), ty = job.body_in_world.y();
+  auto add_sample = [&](const ColorPoint& p, double wx, double wy) {
+    const long cell = map.cell_of(wx, wy);
+    if (cell < 0) return;
+    const float w = o.weight_by_distance ? 1.0f / std::max(0.25f, p.depth * p.depth) : 1.0f;
+    r.samples.push_back({cell, p.r, p.g, p.b, w});
+  };
+  if (o.floor.method == "ransac" && !o.export_3d) {
+    // Fused fast path: classify, project onto the plane, go to world and pick the cell in one pass,
+    // with the same arithmetic as select_floor + to_world_in_place (so the same samples).
+    const FloorPlane plane = fit_floor_plane(body, o.floor);
+    std::size_t inliers = 0;
+    if (plane.found) {
+      r.samples.reserve(body.size());
+      for (const auto& p : body) {
+        const double dist = plane.nx * p.x + plane.ny * p.y + plane.nz * p.z + plane.d;
+        if (std::abs(dist) >= o.floor.distance) continue;
+        ++inliers;
+        const double x = static_cast<float>(p.x - dist * plane.nx);
+        const double y = static_cast<float>(p.y - dist * plane.ny);
+        const double z = static_cast<float>(p.z - dist * plane.nz);
+        const float wx = static_cast<float>(r00 * x + r01 * y + r02 * z + tx);
+        const float wy = static_cast<float>(r10 * x + r11 * y + r12 * z + ty);
+        add_sample(p, wx, wy);
+      }
+    }
+    r.floor_found = inliers > 0 && inliers >= static_cast<std::size_t>(o.floor.min_inliers);
+    if (!r.floor_found) r.samples.clear();
+    r.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return r;
+  }
   select_floor(body, job.body_in_world, o.floor, floor);
   to_world_in_place(floor, job.body_in_world);
   r.floor_found = !floor.empty();
   r.samples.reserve(floor.size());
-  for (const auto& p : floor) {
-    const long cell = map.cell_of(p.x, p.y);
-    if (cell < 0) continue;
-    const float w = o.weight_by_distance ? 1.0f / std::max(0.25f, p.depth * p.depth) : 1.0f;
-    r.samples.push_back({cell, p.r, p.g, p.b, w});
-  }
+  for (const auto& p : floor) add_sample(p, p.x, p.y);
   if (o.export_3d) {
     r.floor_world = voxel_downsample(floor, o.voxel_leaf);
     r.cloud_world = voxel_downsample(to_world(body, job.body_in_world), o.voxel_leaf);

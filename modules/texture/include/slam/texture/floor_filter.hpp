@@ -29,6 +29,10 @@ struct FloorPlane {
   double nx = 0, ny = 0, nz = 1, d = 0;
 };
 
+/// The RANSAC floor plane of one frame (body frame), as select_floor's ransac
+/// method fits it; its inliers are the points with |n . p + d| < distance.
+FloorPlane fit_floor_plane(const std::vector<ColorPoint>& body, const FloorOptions& options);
+
 /// Picks the floor points of one frame. `body` is in the body frame,
 /// `body_in_world` the robot pose (for the height method). With ransac the
 /// returned points are projected onto the fitted plane (still body frame);
