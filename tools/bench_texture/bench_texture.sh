@@ -110,11 +110,14 @@ for case in ("slam_ransac", "slam_3d"):
     s = json.load(open(p))
     t, st = s["texture"], s["stages"]
     slam_s = st.get("slam_s")
-    bench[case] = {"frames": t["frames_textured"], "frames_per_s": t["frames_per_s"], "texture_s": st["texture_s"],
+    cpu_ms = t.get("cpu_ms_per_frame")  # CPU per frame over all texture threads (load-independent)
+    bench[case] = {"frames": t["frames_textured"], "frames_per_s": t["frames_per_s"], "cpu_ms_per_frame": cpu_ms,
+                   "texture_s": st["texture_s"],
                    "slam_s": slam_s, "export_3d_gather_s": t.get("export_3d_gather_s"),
                    "export_3d_write_s": t.get("export_3d_write_s"), "peak_rss_mib": s["peak_rss_mib"]}
-    print("course/%s: %d frames, %.1f frames/s, texture stage %.1f s, SLAM stage %s s%s" % (
-        case, t["frames_textured"], t["frames_per_s"], st["texture_s"],
+    print("course/%s: %d frames, %.1f frames/s, %s ms CPU/frame, texture stage %.1f s, SLAM stage %s s%s" % (
+        case, t["frames_textured"], t["frames_per_s"], "%.2f" % cpu_ms if cpu_ms is not None else "n/a",
+        st["texture_s"],
         "%.1f" % slam_s if slam_s is not None else "n/a (no SLAM stage in this build)",
         ", 3-D gather %.1f s + write %.1f s" % (t["export_3d_gather_s"], t["export_3d_write_s"])
         if t.get("export_3d") else ""))
