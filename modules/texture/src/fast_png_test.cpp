@@ -13,10 +13,20 @@
 namespace slam::texture {
 namespace {
 
+// One scratch folder per test process, removed when the tests end.
+struct ScratchDir {
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fast_png_test_" + std::to_string(::getpid()));
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
 std::string temp_file(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("fast_png_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static ScratchDir scratch;
+  std::filesystem::create_directories(scratch.dir);
+  return (scratch.dir / name).string();
 }
 
 // Smooth gradients, flat areas and noise, so the encoder uses every row filter.
