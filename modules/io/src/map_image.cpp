@@ -22,7 +22,7 @@ cv::Mat wrap(ColorImage& img) { return cv::Mat(img.height, img.width, CV_8UC3, i
 
 }  // namespace
 
-GeoRef fit_georef(const std::vector<Polyline>& paths, double resolution, double margin) {
+GeoRef fit_georef(const std::vector<Polyline>& paths, double resolution, double margin, int max_side) {
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const auto& p : paths)
     for (const auto& [x, y] : p.xy) {
@@ -33,11 +33,12 @@ GeoRef fit_georef(const std::vector<Polyline>& paths, double resolution, double 
     }
   if (x0 > x1) x0 = y0 = x1 = y1 = 0;
   GeoRef g;
-  g.resolution = resolution;
+  const double extent = std::max(x1 - x0, y1 - y0) + 2 * margin;
+  g.resolution = std::max(resolution, extent / std::max(max_side, 1));
   g.origin_x = x0 - margin;
   g.origin_y = y0 - margin;
-  g.width = static_cast<int>(std::ceil((x1 - x0 + 2 * margin) / resolution));
-  g.height = static_cast<int>(std::ceil((y1 - y0 + 2 * margin) / resolution));
+  g.width = static_cast<int>(std::ceil((x1 - x0 + 2 * margin) / g.resolution));
+  g.height = static_cast<int>(std::ceil((y1 - y0 + 2 * margin) / g.resolution));
   return g;
 }
 

@@ -23,8 +23,10 @@ struct Polyline {
   int thickness = 1;
 };
 
-/// A blank canvas covering `paths` with `margin` metres around them.
-GeoRef fit_georef(const std::vector<Polyline>& paths, double resolution, double margin);
+/// A blank canvas covering `paths` with `margin` metres around them, at
+/// `resolution` or coarser so that neither side exceeds `max_side` pixels
+/// (raw odometry can wander kilometres).
+GeoRef fit_georef(const std::vector<Polyline>& paths, double resolution, double margin, int max_side = 4096);
 /// Draws the polylines onto `image` (anti-aliased).
 void draw_polylines(ColorImage& image, const GeoRef& geo, const std::vector<Polyline>& paths);
 /// Draws filled dots (e.g. a particle cloud) of `radius` pixels.
