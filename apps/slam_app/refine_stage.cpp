@@ -82,6 +82,10 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
       .field("loop_closures_rejected", double(st.loop_closures_rejected))
       .field("optimizations", double(st.optimizations))
       .field("seconds", st.seconds)
+      .field("sequential_s", st.seconds_sequential)
+      .field("loops_s", st.seconds_loops)
+      .field("optimize_s", st.seconds_optimize)
+      .field("non_keyframes_s", st.seconds_non_keyframes)
       .end_object();
   r.summary_json = j.str();
   return r;

@@ -332,17 +332,24 @@ class Refiner {
   void optimize(int iterations) {
     solve(iterations);
     for (int round = 0; round < 20; ++round) {
+      // Drop the worst closure and, in the same round, every other one at
+      // least half as inconsistent: a large graph can hold hundreds of bad
+      // closures, and one solve per closure dominated the run time.
       double worst = 1.0;
-      Edge* bad = nullptr;
+      std::vector<std::pair<double, Edge*>> violators;
       for (auto& e : edges_) {
         if (!e.loop || !e.active) continue;
         const CPose2D r = residual(e, est_);
         const double q = std::max(r.norm() / o_.outlier_xy, std::abs(r.phi()) / o_.outlier_phi);
-        if (q > worst) worst = q, bad = &e;
+        if (q > 1.0) violators.emplace_back(q, &e);
+        worst = std::max(worst, q);
       }
-      if (!bad) break;
-      bad->active = false;
-      ++st_.loop_closures_rejected;
+      if (violators.empty()) break;
+      for (auto& [q, e] : violators) {
+        if (q < 0.5 * worst) continue;
+        e->active = false;
+        ++st_.loop_closures_rejected;
+      }
       solve(iterations);
     }
   }
