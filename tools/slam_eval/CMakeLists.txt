@@ -11,7 +11,7 @@ slam_warnings(slam_eval)
 
 slam_test(slam_eval_test
   SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp
-  LIBS slam_eval_lib ZLIB::ZLIB)
+  LIBS slam_eval_lib slam::io)
 if(TARGET slam_eval_test)
   add_dependencies(slam_eval_test slam_eval)
   target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>")

@@ -3,7 +3,6 @@
 // derived CARMEN logs, so every relation must match, and raw odometry must
 // score clearly worse than a SLAM result while staying finite.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <sstream>
 
 #include "slam/eval/trajectory_eval.hpp"
+#include "slam/io/carmen.hpp"
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
@@ -27,34 +27,15 @@ std::string bench_dir() {
   return d.empty() ? d : d + "/kuemmerle2009-slam-benchmark";
 }
 
-// Minimal FLASER reader: `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_stamp host logger_stamp`.
-// Returns the raw odometry pose of every scan at its ipc stamp, in file order.
+// The raw odometry pose of every scan at its stamp, in file order (in the
+// derived logs the FLASER pose fields are raw odometry).
 Trajectory2D read_flaser_odometry(const std::string& path) {
+  slam::io::CarmenOptions o;
+  o.path = path;
+  const auto log = slam::io::load_carmen(o);
   Trajectory2D out;
-  gzFile f = gzopen(path.c_str(), "rb");
-  if (!f) return out;
-  std::string line;
-  char buf[1 << 16];
-  auto handle = [&](const std::string& l) {
-    if (l.rfind("FLASER ", 0) != 0) return;
-    std::istringstream ss(l);
-    std::string tag;
-    int n = 0;
-    ss >> tag >> n;
-    double v = 0;
-    for (int i = 0; i < n; ++i) ss >> v;
-    double x, y, th, ox, oy, oth, stamp;
-    if (ss >> x >> y >> th >> ox >> oy >> oth >> stamp) out.push_back({stamp, CPose2D(ox, oy, oth)});
-  };
-  while (gzgets(f, buf, sizeof buf)) {
-    line += buf;
-    if (!line.empty() && line.back() == '\n') {
-      handle(line);
-      line.clear();
-    }
-  }
-  if (!line.empty()) handle(line);
-  gzclose(f);
+  for (std::size_t i = 0; i < log.scans.size(); ++i)
+    out.push_back({slam::io::to_seconds(log.scans[i]->timestamp), log.scan_odometry[i]});
   return out;
 }
 
