@@ -7,3 +7,6 @@ slam_warnings(slam_test_support)
 
 slam_test(slam_app_cli_test SOURCES slam_app_cli_test.cpp LIBS slam::io)
 add_dependencies(slam_app_cli_test slam_app)
+
+slam_test(carmen_accuracy_test SOURCES carmen_accuracy_test.cpp LIBS slam::eval)
+add_dependencies(carmen_accuracy_test slam_app)

@@ -156,10 +156,11 @@ void Pipeline::run() {
     stages.field("slam_s", slam.seconds);
   }
   RefineStageResult refined;
-  const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size();
+  const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
+                          dead_reckoning.size() == log.scans.size();
   if (run_refine) {
     io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
-    refined = run_refine_stage(c.refine, log, estimate);
+    refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
     estimate = refined.trajectory;
     stages.field("refine_s", refined.seconds);
     // The filter's map belongs to its own trajectory: rebuild it on the refined one.

@@ -15,6 +15,14 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "min_range", &g.min_range, "m; shorter beams are ignored.");
   t.add("refine", "max_range", &g.max_range, "m; longer beams (and no-return codes) are ignored.");
   t.add("refine", "match_voxel", &g.match_voxel, "m; scan points used for matching are thinned to this voxel.");
+  t.add("refine", "local_translation_weight", &g.local_translation_weight,
+        "per m; pull of the predicted pose on the sub-cell fit, against the mean squared point residual (0: none).");
+  t.add("refine", "local_rotation_weight", &g.local_rotation_weight, "per rad; the same for the heading.");
+  t.add("refine", "odometry_agreement_xy", &g.odometry_agreement_xy,
+        "m; the odometry predicts the motion between scans where it agrees with the filter's this well.");
+  t.add("refine", "odometry_agreement_phi", &g.odometry_agreement_phi, "rad; the same for the heading.");
+  t.add("refine", "irregular_stamp_fraction", &g.irregular_stamp_fraction,
+        "A scan whose stamp is closer than this times the median gap to a neighbour's gets no odometry pull.");
   t.add("refine", "grid_resolution", &g.grid_resolution, "m per cell of the matching grids.");
   t.add("refine", "grid_sigma", &g.grid_sigma, "m; std-dev of the Gaussian around each map point.");
   t.add("refine", "local_map_keyframes", &g.local_map_keyframes, "Previous keyframes forming the local map.");
@@ -23,6 +31,8 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "local_angular_step", &g.local_angular_step, "rad; angular step of the sequential search.");
   t.add("refine", "local_prior_linear_sigma", &g.local_prior_linear_sigma, "m; soft pull towards the prediction.");
   t.add("refine", "local_prior_angular_sigma", &g.local_prior_angular_sigma, "rad; soft pull towards the prediction.");
+  t.add("refine", "local_prior_linear_sigma_odometry", &g.local_prior_linear_sigma_odometry,
+        "m; the same where the odometry predicts the motion (see odometry_agreement_xy).");
   t.add("refine", "local_min_score", &g.local_min_score, "Below this match score, fall back to the odometry increment.");
   t.add("refine", "submap_keyframes", &g.submap_keyframes, "Keyframes per loop-closure submap.");
   t.add("refine", "loop_every", &g.loop_every, "Search closures for every n-th keyframe.");
@@ -53,20 +63,27 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "optimize_growth", &g.optimize_growth, "... and at least this fraction of the keyframes so far.");
   t.add("refine", "optimizer_iterations", &g.optimizer_iterations, "Levenberg-Marquardt iterations while mapping.");
   t.add("refine", "final_optimizer_iterations", &g.final_optimizer_iterations, "... and for the final optimisation.");
+  t.add("refine", "rejection_rounds", &g.rejection_rounds,
+        "Re-solves that drop inconsistent closures per optimisation while mapping (the final one takes up to 20).");
   t.add("refine", "refine_non_keyframes", &g.refine_non_keyframes, "Match non-keyframe scans too (else they follow their keyframe).");
   t.add("refine", "threads", &g.threads, "Worker threads (results do not depend on it).");
 }
 
 RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::SensorLog& log,
-                                   const std::vector<odometry::TimedPose>& estimate) {
-  if (estimate.size() != log.scans.size())
-    throw std::logic_error("refine: the estimate must hold one pose per scan");
+                                   const std::vector<odometry::TimedPose>& estimate,
+                                   const std::vector<odometry::TimedPose>& odometry) {
+  if (estimate.size() != log.scans.size() || odometry.size() != log.scans.size())
+    throw std::logic_error("refine: the estimate and the odometry must hold one pose per scan");
+  std::vector<mrpt::poses::CPose2D> odo;
+  odo.reserve(odometry.size());
+  std::vector<double> stamps;
+  for (const auto& p : odometry) odo.push_back(p.pose), stamps.push_back(p.t);
   std::vector<mrpt::poses::CPose2D> poses;
   poses.reserve(estimate.size());
   for (const auto& p : estimate) poses.push_back(p.pose);
   const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
   pose_graph::RefineStats st;
-  const auto refined = pose_graph::refine_trajectory(poses, scans, o.graph, &st);
+  const auto refined = pose_graph::refine_trajectory(poses, scans, o.graph, &st, odo, stamps);
   RefineStageResult r;
   r.trajectory.reserve(refined.size());
   for (std::size_t i = 0; i < refined.size(); ++i) r.trajectory.push_back({estimate[i].t, refined[i]});

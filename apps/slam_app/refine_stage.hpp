@@ -26,6 +26,7 @@ struct RefineStageResult {
 
 /// Refines `estimate` (one pose per scan of `log`, in scan order).
 RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::SensorLog& log,
-                                   const std::vector<odometry::TimedPose>& estimate);
+                                   const std::vector<odometry::TimedPose>& estimate,
+                                   const std::vector<odometry::TimedPose>& odometry);
 
 }  // namespace slam::app

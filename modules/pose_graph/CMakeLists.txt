@@ -15,3 +15,5 @@ slam_warnings(slam_pose_graph)
 add_subdirectory(${PROJECT_SOURCE_DIR}/tools/bench_refine ${CMAKE_BINARY_DIR}/tools/bench_refine)
 
 slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph)
+# The scan matcher's header is internal (src/); its test sits beside it.
+slam_test(pose_graph_scan_matcher_test SOURCES src/scan_matcher_test.cpp LIBS slam::pose_graph)

@@ -34,11 +34,14 @@ def run(cmd, log_path):
         return rc, time.monotonic() - t0
 
 
-def relation_metric(estimate, relations, out_json):
+def relation_metric(estimate, relations, out_json, laser_x=0.0):
+    """Relation metric of the body's trajectory, or of the laser's when laser_x != 0."""
     if relations is None or not os.path.exists(estimate):
         return None
-    rc = subprocess.call([EVAL, "--estimate", estimate, "--relations", relations, "--json", out_json],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd = [EVAL, "--estimate", estimate, "--relations", relations, "--json", out_json]
+    if laser_x:
+        cmd += ["--frame", f"{laser_x},0,0"]
+    rc = subprocess.call(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     if rc != 0:
         return None
     r = json.load(open(out_json))["relations"]
@@ -94,6 +97,9 @@ def main():
                "filter": relation_metric(os.path.join(ours, "trajectory_filter.tum"), rel,
                                          os.path.join(out, "eval_filter.json")),
                "map": os.path.join(ours, "map.png")}
+        if spec["laser_x"]:
+            row["laser_frame"] = relation_metric(os.path.join(ours, "trajectory.tum"), rel,
+                                                 os.path.join(out, "eval_laser.json"), spec["laser_x"])
         rows.append(row)
         if not a.no_mrpt:
             print(f"[{name}] MRPT rbpf-slam ...", flush=True)
@@ -107,6 +113,9 @@ def main():
                 m.update({"wall_s": float(t["wall_s"]), "peak_rss_mib": float(t["peak_rss_mib"]),
                           "final": relation_metric(os.path.join(mrpt_out, "trajectory.tum"), rel,
                                                    os.path.join(out, "eval_mrpt.json"))})
+                if spec["laser_x"]:
+                    m["laser_frame"] = relation_metric(os.path.join(mrpt_out, "trajectory.tum"), rel,
+                                                       os.path.join(out, "eval_mrpt_laser.json"), spec["laser_x"])
                 row["mrpt_wall_ratio"] = m["wall_s"] / wall
             rows.append(m)
     json.dump(rows, open(os.path.join(a.out, "results.json"), "w"), indent=1)
@@ -129,6 +138,14 @@ def main():
             f"| {r['set']} | {r['tool']} | {r['scans']} | {r.get('processed', '')} | {r['particles']} "
             f"| {r['wall_s']:.1f} | {r['scans'] / r['wall_s']:.0f} | {r['data_s'] / r['wall_s']:.0f} "
             f"| {r['peak_rss_mib']:.0f} | {fmt(r.get('final'))}{filt_t} | {fmr(r.get('final'))}{filt_r} | |")
+    laser = [r for r in rows if r.get("laser_frame")]
+    if laser:
+        # The relations may be given for the laser's pose rather than the body's (FR079: see README).
+        lines += ["", "Same trajectories, relation metric of the laser's pose (body pose (+) laser mount):", "",
+                  "| data set | tool | laser x m | trans m | rot deg |", "|---|---|---|---|---|"]
+        for r in laser:
+            lines.append(f"| {r['set']} | {r['tool']} | {LOGS[r['set']]['laser_x']} | {fmt(r['laser_frame'])} "
+                         f"| {fmr(r['laser_frame'])} |")
     text = "\n".join(lines)
     open(os.path.join(a.out, "results.md"), "w").write(text + "\n")
     print(text)

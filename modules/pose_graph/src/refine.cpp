@@ -103,9 +103,17 @@ struct Submap {
 struct Edge {
   int from = 0, to = 0;
   CPose2D z;                    // pose of `to` in the frame of `from`
-  double sigma_xy = 0, sigma_phi = 0;
+  mrpt::math::CMatrixDouble33 info;  // information of z, in the frame of `from`
   bool loop = false, active = true;
 };
+
+mrpt::math::CMatrixDouble33 diagonal_info(double sigma_xy, double sigma_phi) {
+  mrpt::math::CMatrixDouble33 inf;
+  inf.setZero();
+  inf(0, 0) = inf(1, 1) = 1.0 / (sigma_xy * sigma_xy);
+  inf(2, 2) = 1.0 / (sigma_phi * sigma_phi);
+  return inf;
+}
 
 template <class F>
 void timed(double& acc, F fn) {
@@ -119,7 +127,15 @@ class Refiner {
   Refiner(const RefineOptions& o, RefineStats& st) : o_(o), st_(st) {}
 
   std::vector<CPose2D> run(const std::vector<CPose2D>& poses,
-                           const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans) {
+                           const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans,
+                           const std::vector<CPose2D>& odometry, const std::vector<double>& stamps) {
+    poses_ = &poses, odometry_ = &odometry, stamps_ = &stamps;
+    if (stamps.size() >= 2) {
+      std::vector<double> gaps;
+      for (std::size_t i = 1; i < stamps.size(); ++i) gaps.push_back(stamps[i] - stamps[i - 1]);
+      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+      median_gap_ = gaps[gaps.size() / 2];
+    }
     select_keyframes(poses, scans);
     if (kf_.empty()) return poses;
     est_.push_back(kf_[0].init);
@@ -135,12 +151,12 @@ class Refiner {
       // Optimising costs O(graph size): the interval grows with the graph.
       const int interval = std::max(o_.optimize_every, static_cast<int>(o_.optimize_growth * k));
       if (pending && k - last_opt >= interval) {
-        timed(st_.seconds_optimize, [&] { optimize(o_.optimizer_iterations); });
+        timed(st_.seconds_optimize, [&] { optimize(o_.optimizer_iterations, o_.rejection_rounds); });
         pending = false, last_opt = k;
       }
     }
     if (pending || st_.loop_closures_accepted > 0)
-      timed(st_.seconds_optimize, [&] { optimize(o_.final_optimizer_iterations); });
+      timed(st_.seconds_optimize, [&] { optimize(o_.final_optimizer_iterations, 20); });
     std::vector<CPose2D> out;
     timed(st_.seconds_non_keyframes, [&] { out = all_poses(poses, scans); });
     return out;
@@ -167,8 +183,41 @@ class Refiner {
   }
 
 
+  /// Predicted motion from scan a to scan b: the odometry's where it agrees
+  /// with the initial estimate's (it is locally the more precise of the two;
+  /// the estimate survives odometry glitches), else the estimate's.
+  CPose2D predicted_motion(std::size_t a, std::size_t b, bool* from_odometry = nullptr) const {
+    const CPose2D est = (*poses_)[b] - (*poses_)[a];
+    if (from_odometry) *from_odometry = false;
+    if (odometry_->empty()) return est;
+    const CPose2D odo = (*odometry_)[b] - (*odometry_)[a];
+    const CPose2D d = (-est) + odo;
+    if (d.norm() > o_.odometry_agreement_xy || std::abs(d.phi()) > o_.odometry_agreement_phi) return est;
+    if (from_odometry) *from_odometry = regular_stamp(a) && regular_stamp(b);
+    return odo;
+  }
+
+  /// A stamp that bunches up with its neighbours' (logger buffering) says
+  /// little about when the scan was taken, nor does the odometry read at it.
+  bool regular_stamp(std::size_t i) const {
+    if (stamps_->empty()) return true;
+    const double min_gap = o_.irregular_stamp_fraction * median_gap_;
+    const auto& t = *stamps_;
+    return (i == 0 || t[i] - t[i - 1] >= min_gap) && (i + 1 == t.size() || t[i + 1] - t[i] >= min_gap);
+  }
+
+  /// The pull towards a prediction, where the odometry made it (the filter's
+  /// own increments are no more precise than the scan match).
+  MatchPrior local_prior(const CPose2D& guess, bool from_odometry) const {
+    MatchPrior p;
+    p.pose = guess;
+    if (from_odometry) p.translation_weight = o_.local_translation_weight, p.rotation_weight = o_.local_rotation_weight;
+    return p;
+  }
+
   void add_sequential(int k) {
-    const CPose2D odo = kf_[k].init - kf_[k - 1].init;
+    bool from_odometry = false;
+    const CPose2D odo = predicted_motion(kf_[k - 1].scan, kf_[k].scan, &from_odometry);
     const CPose2D guess = est_[k - 1] + odo;
     // Local map in the world frame (frame of keyframe k-1 would do equally).
     std::vector<Point2> pts;
@@ -181,16 +230,20 @@ class Refiner {
     so.linear_window = o_.local_linear_window, so.angular_window = o_.local_angular_window;
     so.angular_step = o_.local_angular_step;
     so.prior_linear_sigma = o_.local_prior_linear_sigma, so.prior_angular_sigma = o_.local_prior_angular_sigma;
+    // Where the odometry is trusted, a look-alike stretch of corridor half a
+    // metre away must not win on a marginally better score.
+    if (from_odometry) so.prior_linear_sigma = o_.local_prior_linear_sigma_odometry;
     const MatchResult coarse = correlative_search(pyramid, kf_[k].match_points, guess, so);
-    const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose);
+    const MatchPrior prior = local_prior(guess, from_odometry);
+    const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose, &prior);
     const bool ok = fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution;
     const CPose2D pose = ok ? fine.pose : guess;
     est_.push_back(pose);
     travel_.push_back(travel_.back() + (pose - est_[k - 1]).norm());
     Edge e;
     e.from = k - 1, e.to = k, e.z = pose - est_[k - 1];
-    e.sigma_xy = ok ? o_.sequential_sigma_xy : o_.odometry_sigma_xy;
-    e.sigma_phi = ok ? o_.sequential_sigma_phi : o_.odometry_sigma_phi;
+    e.info = ok ? diagonal_info(o_.sequential_sigma_xy, o_.sequential_sigma_phi)
+                : diagonal_info(o_.odometry_sigma_xy, o_.odometry_sigma_phi);
     edges_.push_back(e);
     ++(ok ? st_.sequential_edges : st_.odometry_edges);
   }
@@ -247,7 +300,7 @@ class Refiner {
       if (res[i].score < o_.loop_min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio) continue;
       Edge e;
       e.from = submaps_[near[i].second].first, e.to = k, e.z = res[i].pose;
-      e.sigma_xy = o_.loop_sigma_xy, e.sigma_phi = o_.loop_sigma_phi, e.loop = true;
+      e.info = diagonal_info(o_.loop_sigma_xy, o_.loop_sigma_phi), e.loop = true;
       added = confirm(e) || added;
     }
     return added;
@@ -313,11 +366,7 @@ class Refiner {
     g.root = 0;
     for (const auto& e : edges_) {
       if (!e.active) continue;
-      mrpt::math::CMatrixDouble33 inf;
-      inf.setZero();
-      inf(0, 0) = inf(1, 1) = 1.0 / (e.sigma_xy * e.sigma_xy);
-      inf(2, 2) = 1.0 / (e.sigma_phi * e.sigma_phi);
-      g.insertEdge(e.from, e.to, mrpt::poses::CPosePDFGaussianInf(e.z, inf));
+      g.insertEdge(e.from, e.to, mrpt::poses::CPosePDFGaussianInf(e.z, e.info));
     }
     mrpt::graphslam::TResultInfoSpaLevMarq info;
     mrpt::containers::yaml params = mrpt::containers::yaml::Map();
@@ -327,11 +376,12 @@ class Refiner {
     ++st_.optimizations;
   }
 
-  /// Optimises, then drops the worst closure the result disagrees with and
-  /// optimises again, until every active closure is consistent.
-  void optimize(int iterations) {
+  /// Optimises, then drops the worst closures the result disagrees with and
+  /// optimises again, until every active closure is consistent or after
+  /// max_rounds (while mapping, later optimisations finish the job).
+  void optimize(int iterations, int max_rounds) {
     solve(iterations);
-    for (int round = 0; round < 20; ++round) {
+    for (int round = 0; round < max_rounds; ++round) {
       // Drop the worst closure and, in the same round, every other one at
       // least half as inconsistent: a large graph can hold hundreds of bad
       // closures, and one solve per closure dominated the run time.
@@ -361,7 +411,7 @@ class Refiner {
     for (std::size_t i = 0, k = 0; i < poses.size(); ++i) {
       while (k + 1 < kf_.size() && kf_[k + 1].scan <= i) ++k;
       owner[i] = static_cast<int>(k);
-      out[i] = est_[k] + (poses[i] - kf_[k].init);
+      out[i] = est_[k] + predicted_motion(kf_[k].scan, i);
     }
     if (!o_.refine_non_keyframes) return out;
     // Each non-keyframe scan is matched, with a small window, against the map
@@ -372,8 +422,8 @@ class Refiner {
     for (std::size_t i = 0; i < poses.size(); ++i)
       if (scans[i] && kf_[owner[i]].scan != i) members[owner[i]].push_back(i);
     parallel_for(kf_.size(), o_.threads, [&](std::size_t k) {
-      if (members[k].empty()) return;
       const int ki = static_cast<int>(k);
+      if (members[k].empty()) return;
       std::vector<Point2> pts;
       for (int j = std::max(0, ki - half); j <= std::min(nk - 1, ki + half); ++j)
         append_transformed(kf_[j].map_points, est_[j], pts);
@@ -384,10 +434,26 @@ class Refiner {
       for (std::size_t i : members[k]) {
         const auto match = voxel_filter(scan_points(*scans[i], o_), o_.match_voxel);
         if (match.size() < 10) continue;
-        const MatchResult coarse = correlative_search(grid, match, out[i], so);
-        const MatchResult fine = refine_match(grid[0], match, coarse.pose);
-        if (fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution)
-          out[i] = fine.pose;
+        // Odometry can be wrong for single scans (stamps out of order): the
+        // scan is also tried where the next keyframe, and the interpolation
+        // between the two keyframes, put it; the best fit wins.
+        bool odo_a = false, odo_b = false;
+        std::vector<std::pair<CPose2D, bool>> guesses{{est_[ki] + predicted_motion(kf_[ki].scan, i, &odo_a), odo_a}};
+        if (ki + 1 < nk) {
+          guesses.emplace_back(est_[ki + 1] + predicted_motion(kf_[ki + 1].scan, i, &odo_b), odo_b);
+          const double a = double(i - kf_[ki].scan) / double(kf_[ki + 1].scan - kf_[ki].scan);
+          const CPose2D d = est_[ki + 1] - est_[ki];
+          guesses.emplace_back(est_[ki] + CPose2D(a * d.x(), a * d.y(), a * d.phi()), false);
+        }
+        double best = -1;
+        for (const auto& [guess, from_odometry] : guesses) {
+          const MatchResult coarse = correlative_search(grid, match, guess, so);
+          const MatchPrior prior = local_prior(guess, from_odometry);
+          const MatchResult fine = refine_match(grid[0], match, coarse.pose, &prior);
+          if (fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution &&
+              fine.score > best)
+            out[i] = fine.pose, best = fine.score;
+        }
       }
     });
     return out;
@@ -395,6 +461,10 @@ class Refiner {
 
   const RefineOptions& o_;
   RefineStats& st_;
+  const std::vector<CPose2D>* poses_ = nullptr;     // initial estimate, one per scan
+  const std::vector<CPose2D>* odometry_ = nullptr;  // one per scan, or empty
+  const std::vector<double>* stamps_ = nullptr;     // s, one per scan, or empty
+  double median_gap_ = 0;                           // between consecutive stamps
   std::vector<Keyframe> kf_;
   std::vector<CPose2D> est_;
   std::vector<double> travel_;  // path length up to each keyframe, m
@@ -408,15 +478,22 @@ class Refiner {
 
 std::vector<CPose2D> refine_trajectory(const std::vector<CPose2D>& poses,
                                        const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans,
-                                       const RefineOptions& options, RefineStats* stats) {
+                                       const RefineOptions& options, RefineStats* stats,
+                                       const std::vector<CPose2D>& odometry, const std::vector<double>& stamps) {
   if (poses.size() != scans.size())
     throw std::invalid_argument("refine_trajectory: " + std::to_string(poses.size()) + " poses but " +
                                 std::to_string(scans.size()) + " scans");
+  if (!odometry.empty() && odometry.size() != poses.size())
+    throw std::invalid_argument("refine_trajectory: " + std::to_string(poses.size()) + " poses but " +
+                                std::to_string(odometry.size()) + " odometry poses");
+  if (!stamps.empty() && stamps.size() != poses.size())
+    throw std::invalid_argument("refine_trajectory: " + std::to_string(poses.size()) + " poses but " +
+                                std::to_string(stamps.size()) + " stamps");
   const auto t0 = std::chrono::steady_clock::now();
   RefineStats st;
   st.scans = poses.size();
   Refiner r(options, st);
-  auto out = r.run(poses, scans);
+  auto out = r.run(poses, scans, odometry, stamps);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = st;
   return out;

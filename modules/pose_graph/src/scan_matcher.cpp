@@ -93,9 +93,12 @@ MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const
 }
 
 MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& points,
-                         const mrpt::poses::CPose2D& start, int iterations) {
+                         const mrpt::poses::CPose2D& start, const MatchPrior* prior, int iterations) {
   Eigen::Vector3d x(start.x(), start.y(), start.phi());
-  // Cost, normal equations and mean score at pose x.
+  const double inv_n = points.empty() ? 0.0 : 1.0 / static_cast<double>(points.size());
+  const double wt = prior ? prior->translation_weight : 0.0, wr = prior ? prior->rotation_weight : 0.0;
+  const Eigen::Vector3d px = prior ? Eigen::Vector3d(prior->pose.x(), prior->pose.y(), prior->pose.phi()) : x;
+  // Cost (mean squared residual + prior), normal equations of the scan term and mean score at pose p.
   auto evaluate = [&](const Eigen::Vector3d& p, Eigen::Matrix3d* H, Eigen::Vector3d* g, double* mean) {
     const double c = std::cos(p[2]), s = std::sin(p[2]);
     double cost = 0, sum = 0;
@@ -111,24 +114,39 @@ MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& 
         *g += J * r;
       }
     }
-    if (mean) *mean = points.empty() ? 0.0 : sum / static_cast<double>(points.size());
-    return cost;
+    if (H) *H *= inv_n, *g *= inv_n;
+    if (mean) *mean = sum * inv_n;
+    return cost * inv_n;
+  };
+  // The prior's normal equations, added to the scan term's.
+  const Eigen::Matrix3d W = Eigen::Vector3d(wt * wt, wt * wt, wr * wr).asDiagonal();
+  auto prior_cost = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d(p[0] - px[0], p[1] - px[1], std::remainder(p[2] - px[2], 2 * M_PI));
+    return d.dot(W * d);
+  };
+  auto with_prior = [&](const Eigen::Vector3d& p, Eigen::Matrix3d& H, Eigen::Vector3d& g) {
+    const Eigen::Vector3d d(p[0] - px[0], p[1] - px[1], std::remainder(p[2] - px[2], 2 * M_PI));
+    H += W;
+    g += W * d;
   };
   Eigen::Matrix3d H;
   Eigen::Vector3d g;
   double mean = 0;
   double cost = evaluate(x, &H, &g, &mean);
+  cost += prior_cost(x);
   double lambda = 1e-3;
   for (int it = 0; it < iterations && !points.empty(); ++it) {
     Eigen::Matrix3d A = H;
-    A.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
-    const Eigen::Vector3d step = -A.ldlt().solve(g);
+    Eigen::Vector3d b = g;
+    with_prior(x, A, b);
+    A.diagonal() += lambda * (A.diagonal().array() + 1e-9).matrix();
+    const Eigen::Vector3d step = -A.ldlt().solve(b);
     if (!step.allFinite()) break;
     const Eigen::Vector3d xn = x + step;
     double mean_n = 0;
-    const double cn = evaluate(xn, nullptr, nullptr, &mean_n);
+    const double cn = evaluate(xn, nullptr, nullptr, &mean_n) + prior_cost(xn);
     if (cn < cost) {
-      x = xn, cost = evaluate(x, &H, &g, &mean), lambda = std::max(1e-7, lambda * 0.3);
+      x = xn, cost = evaluate(x, &H, &g, &mean) + prior_cost(x), lambda = std::max(1e-7, lambda * 0.3);
       if (step.head<2>().norm() < 1e-4 && std::abs(step[2]) < 1e-4) break;
     } else {
       lambda *= 10;

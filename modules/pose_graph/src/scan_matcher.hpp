@@ -29,9 +29,20 @@ struct MatchResult {
 MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
                                const mrpt::poses::CPose2D& guess, const SearchOptions& options);
 
-/// Sub-cell refinement by Levenberg-Marquardt on sum (1 - M(T p))^2 with the
-/// bilinear grid; also fills score and eigen_ratio at the result.
+/// Soft pull towards a predicted pose (Cartographer's translation and
+/// rotation weights): adds (translation_weight |t - t_p|)^2 and
+/// (rotation_weight (phi - phi_p))^2 to the mean squared point residual, so
+/// where the scan says nothing (along a corridor) the prediction decides.
+struct MatchPrior {
+  mrpt::poses::CPose2D pose;
+  double translation_weight = 0;  ///< per m
+  double rotation_weight = 0;     ///< per rad
+};
+
+/// Sub-cell refinement by Levenberg-Marquardt on mean (1 - M(T p))^2 (plus
+/// the prior, when given) with the bilinear grid; also fills score,
+/// eigen_ratio (of the scan term alone) at the result.
 MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& points,
-                         const mrpt::poses::CPose2D& start, int iterations = 10);
+                         const mrpt::poses::CPose2D& start, const MatchPrior* prior = nullptr, int iterations = 10);
 
 }  // namespace slam::pose_graph

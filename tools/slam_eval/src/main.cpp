@@ -19,6 +19,9 @@
 //                   relative pose error. --relations and --ground-truth may
 //                   both be given; at least one is required.
 //   --tolerance     stamp matching tolerance in seconds (default 0.001).
+//   --frame X,Y,YAW evaluate the frame mounted at (X m, Y m, YAW rad) on the
+//                   estimate's body instead of the body (each pose (+) mount):
+//                   for references given in a sensor's frame, e.g. the laser's.
 //   --rpe-delta-m   RPE pairs are (i, j) with j the first pose whose travelled
 //                   ground-truth distance from i is >= this (default 1.0 m);
 //   --rpe-delta-s   ... or, if given, whose stamp is >= t_i + this.
@@ -26,7 +29,7 @@
 //
 // JSON keys (a "stats" object is {n, mean, std, rmse, median, min, max};
 // std is the population standard deviation; figures are null when n == 0):
-//   estimate, estimate_poses, tolerance_s,
+//   estimate, estimate_poses, tolerance_s, frame: {x, y, yaw},
 //   relations: {file, total, evaluated, unmatched, translation_m, rotation_deg,
 //               translation_sq_m2, rotation_sq_deg2}             (stats each)
 //   ate:       {ground_truth, associated, unassociated,
@@ -53,7 +56,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: slam_eval --estimate EST.tum (--relations FILE | --ground-truth GT.tum)\n"
-    "                 [--tolerance 0.001] [--rpe-delta-m 1.0 | --rpe-delta-s SECONDS] [--json OUT.json]\n";
+    "                 [--tolerance 0.001] [--frame X,Y,YAW] [--rpe-delta-m 1.0 | --rpe-delta-s SECONDS]\n"
+    "                 [--json OUT.json]\n";
 
 struct UsageError {
   std::string what;
@@ -67,11 +71,26 @@ double parse_number(const std::string& opt, const std::string& v) {
   return d;
 }
 
+/// "X,Y,YAW" -> pose.
+mrpt::poses::CPose2D parse_frame(const std::string& opt, const std::string& v) {
+  std::vector<double> f;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = v.find(',', start);
+    f.push_back(parse_number(opt, v.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (f.size() != 3) throw UsageError{opt + ": '" + v + "' is not X,Y,YAW"};
+  return mrpt::poses::CPose2D(f[0], f[1], f[2]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string estimate, relations, ground_truth, json;
   double tolerance = 1e-3;
+  mrpt::poses::CPose2D frame;
   slam::eval::RpeOptions rpe;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -82,7 +101,7 @@ int main(int argc, char** argv) {
       }
       if (i + 1 >= argc) throw UsageError{a == "--estimate" || a == "--relations" || a == "--ground-truth" ||
                                                   a == "--tolerance" || a == "--rpe-delta-m" ||
-                                                  a == "--rpe-delta-s" || a == "--json"
+                                                  a == "--rpe-delta-s" || a == "--json" || a == "--frame"
                                               ? a + ": missing value"
                                               : "unknown option '" + a + "'"};
       const std::string v = argv[++i];
@@ -90,6 +109,7 @@ int main(int argc, char** argv) {
       else if (a == "--relations") relations = v;
       else if (a == "--ground-truth") ground_truth = v;
       else if (a == "--json") json = v;
+      else if (a == "--frame") frame = parse_frame(a, v);
       else if (a == "--tolerance") {
         tolerance = parse_number(a, v);
         if (tolerance < 0) throw UsageError{"--tolerance must be >= 0"};
@@ -114,7 +134,8 @@ int main(int argc, char** argv) {
     slam::eval::Report report;
     report.estimate_path = estimate;
     report.tolerance = tolerance;
-    const slam::eval::Trajectory2D est = slam::eval::read_planar_tum(estimate);
+    report.frame = frame;
+    const slam::eval::Trajectory2D est = slam::eval::in_frame(slam::eval::read_planar_tum(estimate), frame);
     report.estimate_poses = est.size();
     if (est.empty()) slam::io::fail(estimate, "no poses in the estimate");
     std::string problem;

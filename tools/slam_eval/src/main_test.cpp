@@ -75,6 +75,29 @@ TEST(SlamEvalCli, RelationsAndGroundTruthToJson) {
   }
 }
 
+TEST(SlamEvalCli, FrameOnTheBody) {
+  // A relation given in the frame of a laser 0.1 m ahead of the body, from
+  // the start (heading 0) to the far corner (heading pi): the body's own
+  // relation differs from it by 0.2 m, the laser's matches it.
+  const std::string dir = slam::test::temp_dir("slam_eval_cli");
+  slam::io::write_tum(dir + "/est.tum", square(0));
+  slam::test::write_file(dir + "/r.relations", "1000.0 1004.0 1.8 2.0 0 0 0 3.141592653589793\n");
+  const std::string cmd = exe() + " --estimate " + dir + "/est.tum --relations " + dir + "/r.relations";
+  std::string out;
+  ASSERT_EQ(slam::test::run(cmd + " --json " + dir + "/body.json", &out), 0) << out;
+  ASSERT_EQ(slam::test::run(cmd + " --frame 0.1,0,0 --json " + dir + "/laser.json", &out), 0) << out;
+  EXPECT_NE(out.find("evaluated frame: (0.1, 0, 0 rad)"), std::string::npos) << out;
+  EXPECT_NE(read(dir + "/body.json").find("\"translation_m\": {\"n\": 1, \"mean\": 0.2"), std::string::npos)
+      << read(dir + "/body.json");
+  const std::string laser = read(dir + "/laser.json");
+  EXPECT_NE(laser.find("\"frame\": {\"x\": 0.1, \"y\": 0, \"yaw\": 0}"), std::string::npos) << laser;
+  const auto at = laser.find("\"translation_m\": {\"n\": 1, \"mean\": ");
+  ASSERT_NE(at, std::string::npos) << laser;
+  EXPECT_LT(std::stod(laser.substr(at + 37)), 1e-6) << laser;
+  EXPECT_EQ(slam::test::run(cmd + " --frame 0.1,0", &out), 2);
+  EXPECT_NE(out.find("--frame: '0.1,0' is not X,Y,YAW"), std::string::npos) << out;
+}
+
 TEST(SlamEvalCli, BadInputAndUsage) {
   const std::string dir = slam::test::temp_dir("slam_eval_cli");
   slam::io::write_tum(dir + "/est.tum", square(0));

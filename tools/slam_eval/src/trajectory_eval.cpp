@@ -43,6 +43,12 @@ Trajectory2D to_planar(const std::vector<slam::io::TumPose>& poses) {
 
 Trajectory2D read_planar_tum(const std::string& path) { return to_planar(slam::io::read_tum(path)); }
 
+Trajectory2D in_frame(const Trajectory2D& body, const mrpt::poses::CPose2D& mount) {
+  Trajectory2D out = body;
+  for (auto& p : out) p.pose = p.pose + mount;
+  return out;
+}
+
 std::vector<Relation> parse_relations(std::istream& in, const std::string& name) {
   std::vector<Relation> out;
   std::string line;
@@ -323,6 +329,9 @@ std::string pm(const Stats& s, const char* unit, const char* f = "%.4f") {
 std::string format_summary(const Report& r) {
   std::string o = "slam_eval: estimate " + r.estimate_path + " (" + std::to_string(r.estimate_poses) +
                   " poses), stamp tolerance " + fmt("%g", r.tolerance) + " s\n";
+  if (r.frame.norm() > 0 || r.frame.phi() != 0)
+    o += "  evaluated frame: (" + fmt("%g", r.frame.x()) + ", " + fmt("%g", r.frame.y()) + ", " +
+         fmt("%g", r.frame.phi()) + " rad) on the estimate's body\n";
   if (r.has_relations) {
     const auto& x = r.relations;
     o += "\nRelation metric (Kuemmerle et al. 2009) against " + r.relations_path + "\n";
@@ -367,7 +376,8 @@ std::string to_json(const Report& r) {
   std::string o = "{\n";
   o += "  \"estimate\": " + quote(r.estimate_path) + ",\n";
   o += "  \"estimate_poses\": " + std::to_string(r.estimate_poses) + ",\n";
-  o += "  \"tolerance_s\": " + num(r.tolerance);
+  o += "  \"tolerance_s\": " + num(r.tolerance) + ",\n";
+  o += "  \"frame\": {\"x\": " + num(r.frame.x()) + ", \"y\": " + num(r.frame.y()) + ", \"yaw\": " + num(r.frame.phi()) + "}";
   if (r.has_relations) {
     const auto& x = r.relations;
     o += ",\n  \"relations\": {\n";

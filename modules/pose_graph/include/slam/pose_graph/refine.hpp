@@ -30,7 +30,13 @@ struct RefineOptions {
   double local_angular_step = 0.0175;    ///< rad (~1 deg; the sub-cell refinement does the rest)
   double local_prior_linear_sigma = 0.5; ///< m; soft pull towards the prediction (breaks ties in corridors)
   double local_prior_angular_sigma = 0.35;  ///< rad
+  double local_prior_linear_sigma_odometry = 0.2;  ///< m; the same where the odometry predicts the motion
   double local_min_score = 0.30;         ///< below: fall back to the odometry increment (weak edge)
+  double local_translation_weight = 0;   ///< per m; pull of the predicted pose on the sub-cell fit (0: none)
+  double local_rotation_weight = 0;      ///< per rad; (mean squared point residual + (w |d|)^2)
+  double odometry_agreement_xy = 0.10;   ///< m; odometry predicts the motion where it agrees with the estimate this well
+  double odometry_agreement_phi = 0.10;  ///< rad
+  double irregular_stamp_fraction = 0.3; ///< stamps closer than this times the median gap to a neighbour's do not pull
   // Submaps for loop closure (frozen, in the frame of their first keyframe)
   int submap_keyframes = 20;             ///< keyframes per submap; submaps start every half of this
   // Loop closure
@@ -63,6 +69,7 @@ struct RefineOptions {
   double optimize_growth = 0.05;         ///< ... and at least this fraction of the keyframes so far
   int optimizer_iterations = 10;         ///< Levenberg-Marquardt iterations per optimisation while mapping
   int final_optimizer_iterations = 30;   ///< ... and for the final one
+  int rejection_rounds = 3;              ///< re-solves dropping inconsistent closures, while mapping (final: 20)
   // Non-keyframe scans
   bool refine_non_keyframes = true;      ///< match each non-keyframe scan against its keyframes' map (else follow the keyframe)
   int threads = 2;                       ///< worker threads (results do not depend on it)
@@ -84,7 +91,11 @@ struct RefineStats {
 
 /// Refines a trajectory. poses[i] is the initial estimate of scan i (robot
 /// body pose in the world, e.g. raw odometry or the filter's best particle);
-/// scans[i] carries its sensorPose (laser mount). Returns one refined pose per
+/// scans[i] carries its sensorPose (laser mount). odometry[i], when given,
+/// is the wheel odometry at scan i: its increments predict the motion between
+/// scans where they agree with the estimate's, and pull the scan matches
+/// (local_*_weight) unless a scan's stamp, stamps[i] (s, file order), bunches
+/// up with its neighbours'. Returns one refined pose per
 /// scan, in the frame of the initial estimate (the first keyframe is fixed).
 /// Null scans are allowed (they follow their keyframe). Deterministic: the
 /// result does not depend on `threads`. Throws std::invalid_argument when the
@@ -92,6 +103,7 @@ struct RefineStats {
 std::vector<mrpt::poses::CPose2D> refine_trajectory(
     const std::vector<mrpt::poses::CPose2D>& poses,
     const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans,
-    const RefineOptions& options = {}, RefineStats* stats = nullptr);
+    const RefineOptions& options = {}, RefineStats* stats = nullptr,
+    const std::vector<mrpt::poses::CPose2D>& odometry = {}, const std::vector<double>& stamps = {});
 
 }  // namespace slam::pose_graph

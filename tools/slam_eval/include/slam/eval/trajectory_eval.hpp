@@ -27,6 +27,9 @@ using Trajectory2D = std::vector<StampedPose2D>;
 Trajectory2D to_planar(const std::vector<slam::io::TumPose>& poses);
 /// read_tum + to_planar.
 Trajectory2D read_planar_tum(const std::string& path);
+/// The trajectory of a frame mounted at `mount` on the body (each pose (+)
+/// mount): for references given in a sensor's frame, e.g. the laser's.
+Trajectory2D in_frame(const Trajectory2D& body, const mrpt::poses::CPose2D& mount);
 
 /// One line of a relations file: the reference relative pose from the robot
 /// pose at t1 to the robot pose at t2 (expressed in the frame of the pose at t1).
@@ -131,6 +134,7 @@ RpeResult evaluate_rpe(const Trajectory2D& estimate, const Trajectory2D& ground_
 struct Report {
   std::string estimate_path;
   double tolerance = 1e-3;
+  mrpt::poses::CPose2D frame;  ///< frame evaluated, on the estimate's body (identity: the body itself)
   std::size_t estimate_poses = 0;
   bool has_relations = false;
   std::string relations_path;
