@@ -103,17 +103,12 @@ struct Submap {
 struct Edge {
   int from = 0, to = 0;
   CPose2D z;                    // pose of `to` in the frame of `from`
-  mrpt::math::CMatrixDouble33 info;  // information of z, in the frame of `from`
+  double sigma_xy = 0, sigma_phi = 0;
   bool loop = false, active = true;
 };
 
-mrpt::math::CMatrixDouble33 diagonal_info(double sigma_xy, double sigma_phi) {
-  mrpt::math::CMatrixDouble33 inf;
-  inf.setZero();
-  inf(0, 0) = inf(1, 1) = 1.0 / (sigma_xy * sigma_xy);
-  inf(2, 2) = 1.0 / (sigma_phi * sigma_phi);
-  return inf;
-}
+/// The final optimisation re-solves until every closure is consistent, within this many rounds.
+constexpr int kFinalRejectionRounds = 20;
 
 template <class F>
 void timed(double& acc, F fn) {
@@ -156,7 +151,7 @@ class Refiner {
       }
     }
     if (pending || st_.loop_closures_accepted > 0)
-      timed(st_.seconds_optimize, [&] { optimize(o_.final_optimizer_iterations, 20); });
+      timed(st_.seconds_optimize, [&] { optimize(o_.final_optimizer_iterations, kFinalRejectionRounds); });
     std::vector<CPose2D> out;
     timed(st_.seconds_non_keyframes, [&] { out = all_poses(poses, scans); });
     return out;
@@ -242,8 +237,8 @@ class Refiner {
     travel_.push_back(travel_.back() + (pose - est_[k - 1]).norm());
     Edge e;
     e.from = k - 1, e.to = k, e.z = pose - est_[k - 1];
-    e.info = ok ? diagonal_info(o_.sequential_sigma_xy, o_.sequential_sigma_phi)
-                : diagonal_info(o_.odometry_sigma_xy, o_.odometry_sigma_phi);
+    e.sigma_xy = ok ? o_.sequential_sigma_xy : o_.odometry_sigma_xy;
+    e.sigma_phi = ok ? o_.sequential_sigma_phi : o_.odometry_sigma_phi;
     edges_.push_back(e);
     ++(ok ? st_.sequential_edges : st_.odometry_edges);
   }
@@ -300,7 +295,7 @@ class Refiner {
       if (res[i].score < o_.loop_min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio) continue;
       Edge e;
       e.from = submaps_[near[i].second].first, e.to = k, e.z = res[i].pose;
-      e.info = diagonal_info(o_.loop_sigma_xy, o_.loop_sigma_phi), e.loop = true;
+      e.sigma_xy = o_.loop_sigma_xy, e.sigma_phi = o_.loop_sigma_phi, e.loop = true;
       added = confirm(e) || added;
     }
     return added;
@@ -366,7 +361,11 @@ class Refiner {
     g.root = 0;
     for (const auto& e : edges_) {
       if (!e.active) continue;
-      g.insertEdge(e.from, e.to, mrpt::poses::CPosePDFGaussianInf(e.z, e.info));
+      mrpt::math::CMatrixDouble33 inf;
+      inf.setZero();
+      inf(0, 0) = inf(1, 1) = 1.0 / (e.sigma_xy * e.sigma_xy);
+      inf(2, 2) = 1.0 / (e.sigma_phi * e.sigma_phi);
+      g.insertEdge(e.from, e.to, mrpt::poses::CPosePDFGaussianInf(e.z, inf));
     }
     mrpt::graphslam::TResultInfoSpaLevMarq info;
     mrpt::containers::yaml params = mrpt::containers::yaml::Map();
@@ -422,8 +421,8 @@ class Refiner {
     for (std::size_t i = 0; i < poses.size(); ++i)
       if (scans[i] && kf_[owner[i]].scan != i) members[owner[i]].push_back(i);
     parallel_for(kf_.size(), o_.threads, [&](std::size_t k) {
-      const int ki = static_cast<int>(k);
       if (members[k].empty()) return;
+      const int ki = static_cast<int>(k);
       std::vector<Point2> pts;
       for (int j = std::max(0, ki - half); j <= std::min(nk - 1, ki + half); ++j)
         append_transformed(kf_[j].map_points, est_[j], pts);

@@ -118,16 +118,14 @@ MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& 
     if (mean) *mean = sum * inv_n;
     return cost * inv_n;
   };
-  // The prior's normal equations, added to the scan term's.
+  // The prior: (w d)^2 per component; its normal equations add W and W d to the scan term's.
   const Eigen::Matrix3d W = Eigen::Vector3d(wt * wt, wt * wt, wr * wr).asDiagonal();
-  auto prior_cost = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d d(p[0] - px[0], p[1] - px[1], std::remainder(p[2] - px[2], 2 * M_PI));
-    return d.dot(W * d);
+  auto deviation = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p[0] - px[0], p[1] - px[1], std::remainder(p[2] - px[2], 2 * M_PI));
   };
-  auto with_prior = [&](const Eigen::Vector3d& p, Eigen::Matrix3d& H, Eigen::Vector3d& g) {
-    const Eigen::Vector3d d(p[0] - px[0], p[1] - px[1], std::remainder(p[2] - px[2], 2 * M_PI));
-    H += W;
-    g += W * d;
+  auto prior_cost = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = deviation(p);
+    return d.dot(W * d);
   };
   Eigen::Matrix3d H;
   Eigen::Vector3d g;
@@ -136,9 +134,8 @@ MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& 
   cost += prior_cost(x);
   double lambda = 1e-3;
   for (int it = 0; it < iterations && !points.empty(); ++it) {
-    Eigen::Matrix3d A = H;
-    Eigen::Vector3d b = g;
-    with_prior(x, A, b);
+    Eigen::Matrix3d A = H + W;
+    const Eigen::Vector3d b = g + W * deviation(x);
     A.diagonal() += lambda * (A.diagonal().array() + 1e-9).matrix();
     const Eigen::Vector3d step = -A.ldlt().solve(b);
     if (!step.allFinite()) break;
