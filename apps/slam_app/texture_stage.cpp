@@ -34,6 +34,9 @@ void bind_texture_options(OptionTable& t, TextureStageOptions& o) {
   t.add("texture", "margin", &o.margin, "Metres around the trajectory when no occupancy map sets the grid.");
   t.add("texture", "weight_by_distance", &o.weight_by_distance,
         "Weigh colour samples by 1/depth^2 (near views are sharper); false = plain mean.");
+  t.add("texture", "rgb_motion_compensation", &o.rgb_motion_compensation,
+        "Register colours where the camera stood at the RGB frame's own stamp (the robot moves between the "
+        "disparity and RGB stamps); false = as if both were taken at the disparity stamp.");
   t.add("texture", "threads", &o.threads, "Worker threads over frames (the result does not depend on it).");
   t.add("texture", "export_3d", &o.export_3d, "Also write floor.pcd, cloud.pcd, map.bt and map_color.ot.");
   t.add("texture", "voxel_leaf", &o.voxel_leaf, "VoxelGrid leaf (m) of floor.pcd and cloud.pcd.");
@@ -71,6 +74,7 @@ texture::TextureOptions builder_options(const TextureStageOptions& o) {
   t.floor.distance = o.ransac_distance;
   t.floor.max_tilt_deg = o.ransac_max_tilt_deg;
   t.weight_by_distance = o.weight_by_distance;
+  t.rgb_motion_compensation = o.rgb_motion_compensation;
   t.threads = o.threads;
   t.export_3d = o.export_3d;
   t.voxel_leaf = o.voxel_leaf;

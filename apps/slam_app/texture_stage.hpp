@@ -22,6 +22,7 @@ struct TextureStageOptions {
   double resolution = 0.05;  ///< m per cell when no occupancy map gives the grid
   double margin = 5.0;       ///< m around the trajectory when no occupancy map gives the grid
   bool weight_by_distance = true;
+  bool rgb_motion_compensation = true;
   int threads = 2;
   bool export_3d = false;
   double voxel_leaf = 0.02;

@@ -39,6 +39,7 @@ std::vector<FrameJob> make_jobs(const std::vector<io::RgbdFrame>& frames, const 
       ++s.outside_trajectory;
       continue;
     }
+    if (!pose_at(trajectory, f.rgb_t, j.rgb_body_in_world)) j.rgb_body_in_world = j.body_in_world;
     j.t = f.t;
     j.disparity_path = f.disparity_path;
     j.rgb_path = f.rgb_path;

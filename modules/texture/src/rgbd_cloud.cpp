@@ -1,5 +1,7 @@
 #include "slam/texture/rgbd_cloud.hpp"
 
+#include <mrpt/math/CMatrixFixed.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -16,14 +18,16 @@ void CloudStats::add(const CloudStats& o) {
 }
 
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
-                                   const KinectModel& k, const CloudOptions& o, CloudStats* stats) {
+                                   const KinectModel& k, const CloudOptions& o, CloudStats* stats,
+                                   const mrpt::poses::CPose3D* rgb_motion) {
   std::vector<ColorPoint> out;
-  body_cloud(disparity, rgb, k, o, out, stats);
+  body_cloud(disparity, rgb, k, o, out, stats, rgb_motion);
   return out;
 }
 
 void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& k,
-                const CloudOptions& o, std::vector<ColorPoint>& out, CloudStats* stats) {
+                const CloudOptions& o, std::vector<ColorPoint>& out, CloudStats* stats,
+                const mrpt::poses::CPose3D* rgb_motion) {
   if (disparity.width != k.width || disparity.height != k.height)
     throw std::invalid_argument("disparity image is " + std::to_string(disparity.width) + "x" +
                                 std::to_string(disparity.height) + ", the Kinect model expects " +
@@ -33,6 +37,15 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
   const auto pose = k.optical_in_body();
   const auto& rot = pose.getRotationMatrix();
   const double tx = pose.x(), ty = pose.y(), tz = pose.z();
+  // The depth camera at the RGB stamp, in the depth camera at the disparity stamp: q' = R^T (q - t).
+  const bool moved = rgb_motion != nullptr;
+  mrpt::math::CMatrixDouble33 mr;
+  double mt[3] = {0, 0, 0};
+  if (moved) {
+    const auto m = -pose + (*rgb_motion + pose);
+    mr = m.getRotationMatrix();
+    mt[0] = m.x(), mt[1] = m.y(), mt[2] = m.z();
+  }
 
   // Per-pixel constants: the same expressions as KinectModel's, evaluated once.
   // Disparities are 11-bit; larger values (none in Kinect data) take the slow path.
@@ -78,17 +91,31 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
         ++s.out_of_range;
         continue;
       }
-      const long ir = std::lround(KinectModel::rgb_col(i, dd));
-      if (ir < 0 || jr < 0 || ir >= rgb.width || jr >= rgb.height) {
+      const mrpt::math::TPoint3D q(col_factor[static_cast<std::size_t>(i)] * depth, row_factor * depth, depth);
+      long ir, jc = jr;
+      if (moved) {
+        const double ax = q.x - mt[0], ay = q.y - mt[1], az = q.z - mt[2];
+        const double qx = mr(0, 0) * ax + mr(1, 0) * ay + mr(2, 0) * az;
+        const double qy = mr(0, 1) * ax + mr(1, 1) * ay + mr(2, 1) * az;
+        const double qz = mr(0, 2) * ax + mr(1, 2) * ay + mr(2, 2) * az;
+        if (!(qz > 1e-6)) {
+          ++s.outside_rgb;
+          continue;
+        }
+        ir = std::lround(KinectModel::rgb_col(k.fx * qx / qz + k.cx, 1.03 / qz));
+        jc = std::lround(KinectModel::rgb_row(k.fy * qy / qz + k.cy));
+      } else {
+        ir = std::lround(KinectModel::rgb_col(i, dd));
+      }
+      if (ir < 0 || jc < 0 || ir >= rgb.width || jc >= rgb.height) {
         ++s.outside_rgb;
         continue;
       }
-      const mrpt::math::TPoint3D q(col_factor[static_cast<std::size_t>(i)] * depth, row_factor * depth, depth);
       ColorPoint p;
       p.x = static_cast<float>(rot(0, 0) * q.x + rot(0, 1) * q.y + rot(0, 2) * q.z + tx);
       p.y = static_cast<float>(rot(1, 0) * q.x + rot(1, 1) * q.y + rot(1, 2) * q.z + ty);
       p.z = static_cast<float>(rot(2, 0) * q.x + rot(2, 1) * q.y + rot(2, 2) * q.z + tz);
-      const std::uint8_t* c = rgb.at(static_cast<int>(ir), static_cast<int>(jr));
+      const std::uint8_t* c = rgb.at(static_cast<int>(ir), static_cast<int>(jc));
       p.r = c[0];
       p.g = c[1];
       p.b = c[2];

@@ -73,7 +73,8 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   read_color_frame(job.rgb_path, rgb);
   FrameResult r;
   thread_local std::vector<ColorPoint> body, floor;
-  body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud);
+  const mrpt::poses::CPose3D rgb_motion = -job.body_in_world + job.rgb_body_in_world;
+  body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud, o.rgb_motion_compensation ? &rgb_motion : nullptr);
   const auto& R = job.body_in_world.getRotationMatrix();
   const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
   const double tx = job.body_in_world.x(), ty = job.body_in_world.y();

@@ -35,11 +35,18 @@ struct CloudStats {
 /// robot body frame (x forward, y left, z up; origin on the floor), using
 /// the published depth and registration formulas of `kinect`.
 /// `disparity` must be kinect.width x kinect.height.
+///
+/// The registration formulas hold for a camera at rest. The RGB frame is
+/// taken at its own stamp (tens of ms apart; a turning robot moves its view
+/// by degrees meanwhile), so with `rgb_motion` (the robot body at the RGB
+/// stamp, in the body frame at the disparity stamp) each point is first moved
+/// into the depth camera as it stood at the RGB stamp, then registered.
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
                                    const KinectModel& kinect, const CloudOptions& options,
-                                   CloudStats* stats = nullptr);
+                                   CloudStats* stats = nullptr, const mrpt::poses::CPose3D* rgb_motion = nullptr);
 /// The same into `out` (cleared first), so that a caller can reuse its buffer.
 void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& kinect,
-                const CloudOptions& options, std::vector<ColorPoint>& out, CloudStats* stats = nullptr);
+                const CloudOptions& options, std::vector<ColorPoint>& out, CloudStats* stats = nullptr,
+                const mrpt::poses::CPose3D* rgb_motion = nullptr);
 
 }  // namespace slam::texture

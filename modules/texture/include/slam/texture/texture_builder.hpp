@@ -27,6 +27,9 @@ struct TextureOptions {
   /// Samples weigh 1/depth^2: near views are sharper and their registration
   /// and pose errors move them less. false: plain running mean.
   bool weight_by_distance = true;
+  /// Register each colour pixel where the camera stood at the RGB stamp
+  /// (rgbd_cloud.hpp); false: as if both images were taken at the disparity stamp.
+  bool rgb_motion_compensation = true;
   int threads = 2;  ///< worker threads over frames (results merged in frame order)
   /// Also gather floor.pcd / cloud.pcd / map.bt / map_color.ot. Off costs nothing.
   bool export_3d = false;
