@@ -169,7 +169,7 @@ void Pipeline::run() {
     for (const auto& p : estimate) poses.push_back(p.pose);
     const auto& f = c.slam.filter;
     const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
-    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
+    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate, &slam.map_cells);
     stages.field("refined_map_s", seconds_since(t_map));
   }
 
@@ -195,7 +195,8 @@ void Pipeline::run() {
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
   TextureStageResult texture;
   if (c.input.use_camera) {
-    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, c.output.dir, c.quiet);
+    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr,
+                                run_slam ? &slam.map_cells : nullptr, c.output.dir, c.quiet);
     stages.field("texture_s", texture.seconds);
   }
   stages.end_object();

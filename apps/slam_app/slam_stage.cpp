@@ -100,10 +100,12 @@ void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSl
 
 io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf::GridMap& map,
                              const std::vector<odometry::TimedPose>& dead_reckoning,
-                             const std::vector<odometry::TimedPose>& estimate) {
+                             const std::vector<odometry::TimedPose>& estimate, std::vector<std::uint8_t>* cells) {
   const std::string dir = dir_in + "/";
   const io::GeoRef g = georef(map);
-  io::write_gray_image(dir + "map.pgm", g.width, g.height, trinary(map, g));
+  auto pgm = trinary(map, g);
+  io::write_gray_image(dir + "map.pgm", g.width, g.height, pgm);
+  if (cells) *cells = std::move(pgm);
   io::write_map_yaml(dir + "map.yaml", "map.pgm", g);
   io::ColorImage img = grey_map(map, g);
   io::draw_polylines(img, g, {polyline(dead_reckoning, {0, 90, 255}), polyline(estimate, {220, 0, 0})});
@@ -189,7 +191,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
 
   // Outputs.
   const auto& map = slam.best_map();
-  result.map_geo = write_map_outputs(dir, map, dead_reckoning, result.trajectory);
+  result.map_geo = write_map_outputs(dir, map, dead_reckoning, result.trajectory, &result.map_cells);
   const auto& g = result.map_geo;
   io::write_tum(dir + "trajectory_online.tum", to_tum(slam.online_trajectory()),
                 "online SLAM estimate (" + fo.online_estimate + " particle as known at each stamp)");

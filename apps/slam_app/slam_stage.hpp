@@ -31,6 +31,7 @@ struct SlamStageResult {
   std::vector<odometry::TimedPose> trajectory;  ///< final best particle at every lidar stamp processed
   std::string summary_json;                     ///< a JSON object for summary.json's "slam" field
   io::GeoRef map_geo;                           ///< where map.png / map.pgm lie in the world
+  std::vector<std::uint8_t> map_cells;          ///< map.pgm's pixels: 0 occupied, 254 free, 205 unknown
   double seconds = 0;
 };
 
@@ -41,10 +42,11 @@ struct SlamStageResult {
 /// and, when enabled, snapshots/.
 /// Writes map.png (the map, `estimate` in red, `dead_reckoning` in blue),
 /// map.pgm + map.yaml (map_server) and map.gridmap (MRPT, gz) into `dir`;
-/// returns where the images lie in the world.
+/// returns where the images lie in the world, and map.pgm's pixels in `cells` if given.
 io::GeoRef write_map_outputs(const std::string& dir, const rbpf::GridMap& map,
                              const std::vector<odometry::TimedPose>& dead_reckoning,
-                             const std::vector<odometry::TimedPose>& estimate);
+                             const std::vector<odometry::TimedPose>& estimate,
+                             std::vector<std::uint8_t>* cells = nullptr);
 
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,

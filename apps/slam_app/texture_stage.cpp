@@ -37,6 +37,9 @@ void bind_texture_options(OptionTable& t, TextureStageOptions& o) {
   t.add("texture", "rgb_motion_compensation", &o.rgb_motion_compensation,
         "Register colours where the camera stood at the RGB frame's own stamp (the robot moves between the "
         "disparity and RGB stamps); false = as if both were taken at the disparity stamp.");
+  t.add_choice("texture", "paint_cells", &o.paint_cells, {"all", "known", "free"},
+               "Which cells of the occupancy map the floor texture may paint: free (a pose error cannot smear the "
+               "floor into walls or beyond them), known (free or occupied), or all.");
   t.add("texture", "threads", &o.threads, "Worker threads over frames (the result does not depend on it).");
   t.add("texture", "export_3d", &o.export_3d, "Also write floor.pcd, cloud.pcd, map.bt and map_color.ot.");
   t.add("texture", "voxel_leaf", &o.voxel_leaf, "VoxelGrid leaf (m) of floor.pcd and cloud.pcd.");
@@ -107,7 +110,8 @@ void write_texture_path(const std::string& path, const texture::TextureMap& map,
 
 TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::SensorLog& log,
                                      const std::vector<odometry::TimedPose>& estimate, const io::GeoRef* occupancy,
-                                     const std::string& dir, bool quiet) {
+                                     const std::vector<std::uint8_t>* occupancy_cells, const std::string& dir,
+                                     bool quiet) {
   const auto t0 = Clock::now();
   const auto traj = trajectory_for(o, estimate);
   texture::PairingStats pairing;
@@ -119,6 +123,16 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   const io::GeoRef geo = on_map ? *occupancy : io::fit_georef({line}, o.resolution, o.margin);
 
   texture::TextureBuilder builder(geo, builder_options(o));
+  const bool masked = on_map && occupancy_cells && o.paint_cells != "all" &&
+                      occupancy_cells->size() == static_cast<std::size_t>(geo.width) * geo.height;
+  if (masked) {
+    std::vector<std::uint8_t> paintable(occupancy_cells->size());
+    for (std::size_t i = 0; i < paintable.size(); ++i) {
+      const std::uint8_t v = (*occupancy_cells)[i];  // map_server trinary: 0 occupied, 254 free, 205 unknown
+      paintable[i] = o.paint_cells == "free" ? v == 254 : v != 205;
+    }
+    builder.set_paint_mask(std::move(paintable));
+  }
   {
     Progress progress("texture", jobs.size(), !quiet);
     builder.add_frames(jobs, [&](std::size_t done) { progress.update(done); }, &g_stop_requested);
@@ -145,6 +159,8 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
       .field("frames_textured", double(s.frames))
       .field("frames_without_floor", double(s.frames_without_floor))
       .field("floor_samples", double(s.floor_points))
+      .field("paint_cells", masked ? o.paint_cells : std::string("all"))
+      .field("masked_samples", double(s.masked_samples))
       .field("points", double(s.cloud.points))
       .field("pixels_invalid_disparity", double(s.cloud.invalid_disparity))
       .field("pixels_out_of_range", double(s.cloud.out_of_range))

@@ -23,6 +23,7 @@ struct TextureStageOptions {
   double margin = 5.0;       ///< m around the trajectory when no occupancy map gives the grid
   bool weight_by_distance = true;
   bool rgb_motion_compensation = true;
+  std::string paint_cells = "free";  ///< all | known | free: which occupancy-map cells the texture may paint
   int threads = 2;
   bool export_3d = false;
   double voxel_leaf = 0.02;
@@ -40,11 +41,14 @@ struct TextureStageResult {
 /// Textures the run's frames with `estimate` (or the [texture] trajectory),
 /// on the grid of `occupancy` when given (the SLAM map, so texture and map
 /// align cell for cell), else (and always with a [texture] trajectory, which
-/// may be in another frame) on a grid fitted to the trajectory plus the margin. Writes texture.png (RGBA; cells never seen have alpha 0),
+/// may be in another frame) on a grid fitted to the trajectory plus the margin.
+/// `occupancy_cells` (map.pgm's pixels on that grid) limit the cells painted
+/// ([texture] paint_cells). Writes texture.png (RGBA; cells never seen have alpha 0),
 /// texture.yaml, texture_path.png, and with export_3d floor.pcd, cloud.pcd,
 /// map.bt, map_color.ot into `dir`.
 TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::SensorLog& log,
                                      const std::vector<odometry::TimedPose>& estimate, const io::GeoRef* occupancy,
-                                     const std::string& dir, bool quiet);
+                                     const std::vector<std::uint8_t>* occupancy_cells, const std::string& dir,
+                                     bool quiet);
 
 }  // namespace slam::app

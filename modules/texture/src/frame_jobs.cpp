@@ -39,7 +39,8 @@ std::vector<FrameJob> make_jobs(const std::vector<io::RgbdFrame>& frames, const 
       ++s.outside_trajectory;
       continue;
     }
-    if (!pose_at(trajectory, f.rgb_t, j.rgb_body_in_world)) j.rgb_body_in_world = j.body_in_world;
+    mrpt::poses::CPose3D at_rgb;
+    if (pose_at(trajectory, f.rgb_t, at_rgb)) j.rgb_motion = -j.body_in_world + at_rgb;
     j.t = f.t;
     j.disparity_path = f.disparity_path;
     j.rgb_path = f.rgb_path;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace slam::texture {
 namespace {
 
@@ -36,6 +38,10 @@ TEST(FrameJobs, PairingToleranceAndTrajectorySpanAreCounted) {
   EXPECT_EQ(jobs[0].rgb_path, frames[1].rgb_path);
   EXPECT_NEAR(jobs[1].body_in_world.x(), 5.0, 1e-9);
   EXPECT_NEAR(jobs[1].body_in_world.yaw(), 0.5, 1e-9);
+  // The RGB frame came 0.04 s earlier: 0.04 m back along world x and 0.004 rad less yaw, in the body frame.
+  EXPECT_NEAR(jobs[1].rgb_motion.yaw(), -0.004, 1e-9);
+  EXPECT_NEAR(jobs[1].rgb_motion.x(), -0.04 * std::cos(0.5), 1e-6);
+  EXPECT_NEAR(jobs[1].rgb_motion.y(), 0.04 * std::sin(0.5), 1e-6);
 
   // A looser tolerance pairs the 0.2 s frame too.
   make_jobs(frames, traj, 0.25, &s);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "slam/io/error.hpp"
@@ -35,6 +36,7 @@ struct Sample {
 struct FrameResult {
   std::vector<Sample> samples;
   CloudStats cloud;
+  std::size_t masked = 0;
   bool floor_found = false;
   std::vector<ColorPoint> floor_world, cloud_world;  // export_3d only
   CameraRays rays;                                   // export_3d only
@@ -60,7 +62,8 @@ std::vector<ColorPoint> to_world(std::vector<ColorPoint> body, const mrpt::poses
   return body;
 }
 
-FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map) {
+FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map,
+                          const std::vector<std::uint8_t>& paintable) {
   const double cpu0 = thread_cpu_seconds();
   // Per-thread images: their buffers are reused from frame to frame.
   thread_local io::DepthImage16 disparity;
@@ -73,14 +76,17 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   read_color_frame(job.rgb_path, rgb);
   FrameResult r;
   thread_local std::vector<ColorPoint> body, floor;
-  const mrpt::poses::CPose3D rgb_motion = -job.body_in_world + job.rgb_body_in_world;
-  body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud, o.rgb_motion_compensation ? &rgb_motion : nullptr);
+  body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud, o.rgb_motion_compensation ? &job.rgb_motion : nullptr);
   const auto& R = job.body_in_world.getRotationMatrix();
   const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
   const double tx = job.body_in_world.x(), ty = job.body_in_world.y();
   auto add_sample = [&](const ColorPoint& p, double wx, double wy) {
     const long cell = map.cell_of(wx, wy);
     if (cell < 0) return;
+    if (!paintable.empty() && !paintable[static_cast<std::size_t>(cell)]) {
+      ++r.masked;
+      return;
+    }
     const float w = o.weight_by_distance ? 1.0f / std::max(0.25f, p.depth * p.depth) : 1.0f;
     r.samples.push_back({cell, p.r, p.g, p.b, w});
   };
@@ -104,7 +110,10 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
       }
     }
     r.floor_found = inliers > 0 && inliers >= static_cast<std::size_t>(o.floor.min_inliers);
-    if (!r.floor_found) r.samples.clear();
+    if (!r.floor_found) {
+      r.samples.clear();
+      r.masked = 0;
+    }
     r.cpu_seconds = thread_cpu_seconds() - cpu0;
     return r;
   }
@@ -213,18 +222,27 @@ TextureBuilder::TextureBuilder(const io::GeoRef& geo, const TextureOptions& opti
 
 TextureBuilder::~TextureBuilder() = default;
 
+void TextureBuilder::set_paint_mask(std::vector<std::uint8_t> paintable) {
+  const auto& g = map_.geo();
+  if (!paintable.empty() && paintable.size() != static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height))
+    throw std::invalid_argument("paint mask has " + std::to_string(paintable.size()) + " cells, the texture map " +
+                                std::to_string(static_cast<std::size_t>(g.width) * g.height));
+  paintable_ = std::move(paintable);
+}
+
 void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::function<void(std::size_t)>& progress,
                                 const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   std::size_t done = 0;
   ordered_parallel<FrameResult>(
-      jobs.size(), options_.threads, stop, [&](std::size_t i) { return process_frame(jobs[i], options_, map_); },
+      jobs.size(), options_.threads, stop, [&](std::size_t i) { return process_frame(jobs[i], options_, map_, paintable_); },
       [&](std::size_t, FrameResult& r) {
         const double cpu0 = thread_cpu_seconds();
         for (const auto& s : r.samples) map_.add(s.cell, s.r, s.g, s.b, s.weight);
         ++stats_.frames;
         stats_.frames_without_floor += !r.floor_found;
         stats_.floor_points += r.samples.size();
+        stats_.masked_samples += r.masked;
         stats_.cloud.add(r.cloud);
         if (scene_) {
           const auto t3 = Clock::now();

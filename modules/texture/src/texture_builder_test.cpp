@@ -99,6 +99,34 @@ TEST(TextureBuilder, SameResultWithOneOrTwoThreads) {
   EXPECT_EQ(one.stats().floor_points, two.stats().floor_points);
 }
 
+TEST(TextureBuilder, PaintMaskKeepsSamplesOutOfMaskedCells) {
+  const auto dir = slam::test::temp_dir("texture");
+  const auto jobs = write_run(dir, 4);
+  const auto g = area();
+  TextureBuilder all(g, TextureOptions{});
+  all.add_frames(jobs);
+  // Mask out every cell with x > 1 m.
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(g.width) * g.height, 1);
+  for (int row = 0; row < g.height; ++row)
+    for (int col = 0; col < g.width; ++col)
+      if (g.origin_x + (col + 0.5) * g.resolution > 1.0) mask[static_cast<std::size_t>(row) * g.width + col] = 0;
+  TextureBuilder masked(g, TextureOptions{});
+  masked.set_paint_mask(mask);
+  masked.add_frames(jobs);
+  std::size_t inside = 0;
+  for (std::size_t c = 0; c < mask.size(); ++c) {
+    if (!mask[c]) {
+      EXPECT_FALSE(masked.map().observed(static_cast<long>(c)));
+    }
+    inside += mask[c] && all.map().observed(static_cast<long>(c));
+  }
+  EXPECT_GT(inside, 300u);
+  EXPECT_EQ(masked.map().observed_cells(), inside);
+  EXPECT_GT(masked.stats().masked_samples, 0u);
+  EXPECT_EQ(masked.stats().floor_points + masked.stats().masked_samples, all.stats().floor_points);
+  EXPECT_THROW(masked.set_paint_mask(std::vector<std::uint8_t>(5, 1)), std::invalid_argument);
+}
+
 TEST(TextureBuilder, MissingImageNamesTheFile) {
   const auto dir = slam::test::temp_dir("texture");
   auto jobs = write_run(dir, 3);

@@ -17,6 +17,8 @@
 //   --max-shift M    also find the best-aligning shift within +-M metres (default 0.15)
 //   --error-image PNG  per-cell error of the last placement scored (aligned if given), as a
 //                    heat map in the texture's grid: black 0, white >= 64; grey where not compared
+//   --floor OCC.yaml the true occupancy map (ground_truth/occupancy.yaml): compare only cells on
+//                    its free floor; "off_floor" counts painted cells elsewhere (walls, beyond walls)
 //   --region ...     compare only cells whose centre lies in this rectangle (truth frame)
 //                    and report the fraction of its cells the texture covers
 //
@@ -42,7 +44,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: texture_error TEXTURE.yaml TRUTH.yaml [--max-shift M] [--region X0 Y0 X1 Y1]\n"
-    "                     [--frame X Y YAW | --estimate EST.tum --ground-truth GT.tum] [--error-image PNG]\n";
+    "                     [--frame X Y YAW | --estimate EST.tum --ground-truth GT.tum] [--error-image PNG]\n"
+    "                     [--floor OCC.yaml]\n";
 
 void write_error_image(const std::string& path, const cv::Mat& err) {
   cv::Mat u8(err.rows, err.cols, CV_8U), out;
@@ -73,6 +76,7 @@ std::string to_json(const slam::bench::Score& s, double resolution) {
                   num(std::hypot(s.best_shift_x, s.best_shift_y) / resolution) +
                   ", \"mae_at_best_shift\": " + num(s.mae_at_best_shift);
   if (s.coverage >= 0) o += ", \"coverage\": " + num(s.coverage);
+  o += ", \"off_floor\": " + std::to_string(s.off_floor);
   return o + "}";
 }
 
@@ -86,7 +90,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> pos;
   slam::bench::ScoreOptions options;
   mrpt::poses::CPose2D frame;
-  std::string estimate_path, truth_path, error_image_path;
+  std::string estimate_path, truth_path, error_image_path, floor_path;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -108,6 +112,8 @@ int main(int argc, char** argv) {
         frame = mrpt::poses::CPose2D(x, y, yaw);
       } else if (a == "--estimate") {
         estimate_path = next_str();
+      } else if (a == "--floor") {
+        floor_path = next_str();
       } else if (a == "--error-image") {
         error_image_path = next_str();
       } else if (a == "--ground-truth") {
@@ -128,6 +134,11 @@ int main(int argc, char** argv) {
   try {
     const auto tex = slam::bench::read_map_image(pos[0]);
     const auto truth = slam::bench::read_map_image(pos[1]);
+    slam::bench::MapImage floor;
+    if (!floor_path.empty()) {
+      floor = slam::bench::read_map_image(floor_path);
+      options.floor = &floor;
+    }
     std::string out;
     cv::Mat err;
     if (!estimate_path.empty()) {

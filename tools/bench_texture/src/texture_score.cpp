@@ -37,9 +37,12 @@ MapImage read_map_image(const std::string& yaml) {
   const std::string path = image[0] == '/' ? image : dir + image;
   const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (img.empty()) throw std::runtime_error(path + ": cannot read the image");
-  if (img.depth() != CV_8U || (img.channels() != 3 && img.channels() != 4))
-    throw std::runtime_error(path + ": expected an 8-bit colour image");
-  if (img.channels() == 4) {
+  if (img.depth() != CV_8U || (img.channels() != 1 && img.channels() != 3 && img.channels() != 4))
+    throw std::runtime_error(path + ": expected an 8-bit grey or colour image");
+  if (img.channels() == 1) {
+    cv::cvtColor(img, m.bgr, cv::COLOR_GRAY2BGR);
+    m.seen = cv::Mat(img.rows, img.cols, CV_8U, cv::Scalar(255));
+  } else if (img.channels() == 4) {
     cv::Mat ch[4];
     cv::split(img, ch);
     cv::merge(ch, 3, m.bgr);
@@ -65,7 +68,13 @@ Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::pose
     int row, col;  // in the texture
   };
   std::vector<Cell> cells;
-  std::size_t region_cells = 0;
+  std::size_t region_cells = 0, off_floor = 0;
+  auto on_floor = [&](double x, double y) {
+    const auto& f = *o.floor;
+    const int c = static_cast<int>(std::floor((x - f.origin_x) / f.resolution));
+    const int r = f.bgr.rows - 1 - static_cast<int>(std::floor((y - f.origin_y) / f.resolution));
+    return c >= 0 && r >= 0 && c < f.bgr.cols && r < f.bgr.rows && f.bgr.at<cv::Vec3b>(r, c)[0] == 254;
+  };
   for (int r = 0; r < tex.bgr.rows; ++r)
     for (int c = 0; c < tex.bgr.cols; ++c) {
       const double mx = tex.origin_x + (c + 0.5) * tex.resolution;
@@ -74,6 +83,10 @@ Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::pose
       if (o.region) {
         if (x < o.x0 || x > o.x1 || y < o.y0 || y > o.y1) continue;
         ++region_cells;
+      }
+      if (o.floor && !on_floor(x, y)) {
+        off_floor += tex.seen.at<std::uint8_t>(r, c) != 0;
+        continue;
       }
       if (!tex.seen.at<std::uint8_t>(r, c)) continue;
       const auto& p = tex.bgr.at<cv::Vec3b>(r, c);
@@ -111,6 +124,7 @@ Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::pose
 
   Score s;
   s.cells = cells.size();
+  s.off_floor = off_floor;
   double e0[3];
   if (error_image) *error_image = cv::Mat(tex.bgr.rows, tex.bgr.cols, CV_32F, cv::Scalar(NAN));
   error(0, 0, e0, s.compared, error_image);

@@ -10,7 +10,7 @@
 
 namespace slam::bench {
 
-/// A map_server-style image: BGR pixels, which pixels are valid (alpha != 0),
+/// A map_server-style image: BGR pixels (grey images are expanded), which pixels are valid (alpha != 0),
 /// and where it lies (origin = lower-left corner of the lower-left pixel).
 struct MapImage {
   cv::Mat bgr;   ///< CV_8UC3
@@ -25,10 +25,14 @@ struct ScoreOptions {
   double max_shift = 0.15;  ///< m; also search the best-aligning shift within +-this
   bool region = false;      ///< compare only cells whose centre (truth frame) lies in [x0,x1]x[y0,y1]
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  /// The true occupancy map (map_server trinary, 254 = free): compare only cells whose centre lies
+  /// on its free floor, and count the painted cells that do not (on walls, obstacles, beyond walls).
+  const MapImage* floor = nullptr;
 };
 
 struct Score {
-  std::size_t cells = 0;     ///< texture cells with a colour (in the region)
+  std::size_t cells = 0;     ///< texture cells with a colour (in the region, on the true floor)
+  std::size_t off_floor = 0;  ///< with a floor map: painted cells whose centre is not on the free floor
   std::size_t compared = 0;  ///< of which the truth covers
   double mae_rgb[3] = {0, 0, 0};
   double mae = 0;  ///< mean over channels of the mean absolute error (0-255)

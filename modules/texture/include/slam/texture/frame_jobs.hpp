@@ -10,14 +10,15 @@
 
 namespace slam::texture {
 
-/// One frame to texture: its images and the robot pose at the disparity stamp
-/// and at the RGB stamp.
+/// One frame to texture: its images, the robot pose at the disparity stamp and
+/// how the robot moved until the RGB stamp.
 struct FrameJob {
   double t = 0;
   std::string disparity_path, rgb_path;
   mrpt::poses::CPose3D body_in_world;
-  /// At the RGB stamp; the disparity stamp's pose when the RGB stamp lies outside the trajectory.
-  mrpt::poses::CPose3D rgb_body_in_world;
+  /// The body at the RGB stamp in the body at the disparity stamp (identity when
+  /// the RGB stamp lies outside the trajectory).
+  mrpt::poses::CPose3D rgb_motion;
 };
 
 struct PairingStats {

@@ -42,6 +42,7 @@ struct TextureStats {
   std::size_t frames = 0;               ///< frames textured
   std::size_t frames_without_floor = 0;
   std::size_t floor_points = 0;         ///< floor samples painted into the map
+  std::size_t masked_samples = 0;       ///< floor samples dropped in cells outside the paint mask
   CloudStats cloud;
   std::size_t lidar_scans = 0;          ///< scans inserted into map.bt
   double frames_seconds = 0;            ///< wall time of add_frames, including the 3-D share
@@ -57,6 +58,12 @@ class TextureBuilder {
  public:
   TextureBuilder(const io::GeoRef& geo, const TextureOptions& options);
   ~TextureBuilder();
+
+  /// Paint only cells whose entry is non-zero (row-major like TextureMap's cells,
+  /// geo.width * geo.height entries), e.g. the cells an occupancy map calls
+  /// free: a floor sample that a pose error throws into a wall or beyond it is
+  /// dropped instead of streaking there. Call before add_frames.
+  void set_paint_mask(std::vector<std::uint8_t> paintable);
 
   /// Throws io::InputError naming the image for unreadable or mis-sized images.
   /// `progress(done)` runs on the calling thread; a set `stop` ends early.
@@ -78,6 +85,7 @@ class TextureBuilder {
   TextureMap map_;
   TextureStats stats_;
   std::unique_ptr<Scene3d> scene_;
+  std::vector<std::uint8_t> paintable_;  ///< empty: every cell
   double write_3d_seconds_ = 0;
 };
 
