@@ -35,14 +35,62 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
-io::SensorLog load_log(const AppConfig& c) {
+const char* const kTextureFiles = "texture.png, texture.yaml, texture_path.png";
+const char* const k3dFiles = "floor.pcd, cloud.pcd, map.bt, map_color.ot";
+
+std::string not_written(const AppConfig& c) {
+  return std::string(kTextureFiles) + (c.texture.export_3d ? std::string(", ") + k3dFiles : std::string());
+}
+
+// Decides whether the camera can be used, before loading: a run asked for the
+// texture goes on without it when the folder holds no camera data, and inputs
+// that are there but switched off are named (every such case is a warning).
+bool camera_available(const AppConfig& c, std::vector<std::string>& warnings) {
+  if (c.input.format != "ece276a") {
+    if (c.input.use_camera)
+      warnings.push_back("[input] use_camera: " + c.input.format + " logs hold no camera frames; not written: " +
+                         not_written(c));
+    return false;
+  }
+  const fs::path dir(c.input.path);
+  const std::string N = std::to_string(c.input.dataset);
+  auto has = [&](const std::string& stem) { return fs::exists(dir / (stem + N + ".npz")); };
+  const fs::path disparity = dir / "dataRGBD" / ("Disparity" + N), rgb = dir / "dataRGBD" / ("RGB" + N);
+  const bool kinect = has("Kinect"), images = fs::is_directory(disparity) && fs::is_directory(rgb);
+  if (!c.input.use_camera) {
+    if (kinect || images)
+      warnings.push_back(c.input.path + ": camera data present (" +
+                         std::string(kinect ? "Kinect" + N + ".npz" : "") + (kinect && images ? ", " : "") +
+                         (images ? "dataRGBD/" : "") + ") but [input] use_camera = false: no floor texture");
+    if (c.texture.export_3d)
+      warnings.push_back("[texture] export_3d = true needs [input] use_camera = true; not written: " +
+                         std::string(k3dFiles));
+  }
+  if (!c.input.use_lidar && has("Hokuyo"))
+    warnings.push_back(c.input.path + ": Hokuyo" + N +
+                       ".npz present but [input] use_lidar = false: dead reckoning only, no map");
+  if (!c.input.use_imu && has("Imu"))
+    warnings.push_back(c.input.path + ": Imu" + N +
+                       ".npz present but [input] use_imu = false: the yaw rate comes from the wheels");
+  if (!c.input.use_camera) return false;
+  if (kinect && images) return true;
+  std::string missing;
+  if (!kinect) missing = "Kinect" + N + ".npz";
+  if (!fs::is_directory(disparity)) missing += (missing.empty() ? "" : ", ") + disparity.string();
+  if (!fs::is_directory(rgb)) missing += (missing.empty() ? "" : ", ") + rgb.string();
+  warnings.push_back(c.input.path + ": no camera data (" + missing + " not found): running without the floor " +
+                     "texture; not written: " + not_written(c));
+  return false;
+}
+
+io::SensorLog load_log(const AppConfig& c, bool camera) {
   if (c.input.format == "ece276a") {
     io::Ece276aOptions o;
     o.folder = c.input.path;
     o.dataset = c.input.dataset;
     o.imu = c.input.use_imu;
     o.lidar = c.input.use_lidar;
-    o.camera = c.input.use_camera;
+    o.camera = camera;
     o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
     o.lidar_x = c.robot.lidar_x;
     o.lidar_y = c.robot.lidar_y;
@@ -115,8 +163,18 @@ void Pipeline::run() {
   Json stages;
   stages.begin_object();
 
+  // Warnings go to stderr when they arise and into summary.json.
+  std::vector<std::string> warnings;
+  std::size_t printed = 0;
+  auto print_warnings = [&] {
+    for (; printed < warnings.size(); ++printed)
+      if (!c.quiet) std::cerr << "warning: " << warnings[printed] << "\n";
+  };
+  const bool camera = camera_available(c, warnings);
+  print_warnings();
+
   auto t0 = Clock::now();
-  io::SensorLog log = load_log(c);
+  io::SensorLog log = load_log(c, camera);
   clip(log, c.input.max_seconds);
   stages.field("load_s", seconds_since(t0));
 
@@ -145,8 +203,13 @@ void Pipeline::run() {
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }
   stages.field("odometry_s", seconds_since(t0));
-  if (!c.quiet)
-    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
+  warnings.insert(warnings.end(), log.warnings.begin(), log.warnings.end());
+  if (c.slam.enabled && !(c.input.use_lidar && !log.scans.empty()))
+    warnings.push_back(std::string(c.input.use_lidar ? "the log has no lidar scans" : "[input] use_lidar = false") +
+                       ": no SLAM, the estimate is dead reckoning; not written: map.png, map.pgm, map.yaml, "
+                       "map.gridmap, trajectory_online.tum" +
+                       (c.slam.snapshot_every > 0 ? ", snapshots/" : ""));
+  print_warnings();
   std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
   SlamStageResult slam;
   const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();
@@ -158,6 +221,12 @@ void Pipeline::run() {
   RefineStageResult refined;
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
                           dead_reckoning.size() == log.scans.size();
+  if (c.refine.enabled && !run_refine) {
+    warnings.push_back(std::string("[refine] enabled but not run (") +
+                       (!run_slam ? "no SLAM stage" : g_stop_requested ? "interrupted" : "the odometry does not cover every scan") +
+                       "); not written: trajectory_filter.tum; the estimate is the " + (run_slam ? "filter's" : "dead reckoning"));
+    print_warnings();
+  }
   if (run_refine) {
     io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
     refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
@@ -194,10 +263,12 @@ void Pipeline::run() {
   // Texture: needs the final trajectory. Given the occupancy map's GeoRef (nullptr: none yet), the
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
   TextureStageResult texture;
-  if (c.input.use_camera) {
+  if (camera) {
     texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr,
                                 run_slam ? &slam.map_cells : nullptr, c.output.dir, c.quiet);
     stages.field("texture_s", texture.seconds);
+    warnings.insert(warnings.end(), texture.warnings.begin(), texture.warnings.end());
+    print_warnings();
   }
   stages.end_object();
 
@@ -220,10 +291,10 @@ void Pipeline::run() {
   j.field("path_length_m", path_length);
   j.key("final_pose").begin_array().value(end.x()).value(end.y()).value(end.phi()).end_array();
   j.key("warnings").begin_array();
-  for (const auto& w : log.warnings) j.value(w);
+  for (const auto& w : warnings) j.value(w);
   j.end_array();
   j.raw("stages", stages.str());
-  if (c.input.use_camera) j.raw("texture", texture.summary_json);
+  if (camera) j.raw("texture", texture.summary_json);
   if (run_slam) j.raw("slam", slam.summary_json);
   if (run_refine) j.raw("refine", refined.summary_json);
   j.field("total_s", seconds_since(t_start));

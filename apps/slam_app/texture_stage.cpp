@@ -188,6 +188,16 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   j.field("total_s", r.seconds);
   j.end_object();
   r.summary_json = j.str();
+  if (pairing.unpaired > 0)
+    r.warnings.push_back("texture: " + std::to_string(pairing.unpaired) + " of " + std::to_string(pairing.frames) +
+                         " RGB-D frames have no RGB frame within " + std::to_string(o.rgb_pair_tolerance) +
+                         " s ([texture] rgb_pair_tolerance) and were skipped");
+  if (pairing.outside_trajectory > 0)
+    r.warnings.push_back("texture: " + std::to_string(pairing.outside_trajectory) + " of " +
+                         std::to_string(pairing.frames) + " RGB-D frames lie outside the trajectory's time span and were skipped");
+  if (s.frames == 0)
+    r.warnings.push_back("texture: no frame was textured; texture.png is empty" +
+                         std::string(o.export_3d ? " and the 3-D exports hold lidar rays only" : ""));
   if (!quiet)
     std::cerr << "texture: " << s.frames << " frames (" << pairing.unpaired << " unpaired, "
               << pairing.outside_trajectory << " outside the trajectory), " << builder.map().observed_cells()

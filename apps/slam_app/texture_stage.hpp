@@ -35,6 +35,7 @@ void bind_texture_options(OptionTable& table, TextureStageOptions& o);
 
 struct TextureStageResult {
   std::string summary_json;  ///< a JSON object for summary.json's "texture" field
+  std::vector<std::string> warnings;  ///< frames asked for but not textured, and why
   double seconds = 0;
 };
 
