@@ -10,6 +10,9 @@ packages=(
   libmrpt-graphslam-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libgtest-dev libzip-dev zlib1g-dev libdeflate-dev
+  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
+  libclass-loader-dev libament-index-cpp-dev
+  libsqlite3-dev libfastcdr-dev
 )
 # Optional extras: the MRPT baseline for benchmarks (--with-baseline) and
 # clang for the fuzz targets (--with-fuzz).

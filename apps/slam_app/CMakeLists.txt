@@ -1,6 +1,7 @@
 add_library(slam_app_lib STATIC
   option_table.cpp
   app_config.cpp
+  rosbag_input.cpp
   progress.cpp
   pipeline.cpp
   texture_stage.cpp

@@ -5,15 +5,16 @@ namespace slam::app {
 OptionTable AppConfig::table() {
   OptionTable t;
   t.describe_section("input", "What to read.");
-  t.add_choice("input", "format", &input.format, {"ece276a", "carmen", "rawlog"},
-               "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz) or an MRPT .rawlog.");
+  t.add_choice("input", "format", &input.format, {"ece276a", "carmen", "rawlog", "rosbag"},
+               "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz), an MRPT .rawlog, or a ROS "
+               "bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3).");
   t.add_path("input", "path", &input.path,
              "ECE276A: folder with Encoders<N>.npz etc.; otherwise the log file. Relative to the ini file "
              "(relative to the working directory when given with --set).",
              true);
   t.add("input", "dataset", &input.dataset, "ECE276A data set number <N> in the file names.");
   t.add("input", "use_lidar", &input.use_lidar, "Read the lidar (false: dead reckoning only).");
-  t.add("input", "use_imu", &input.use_imu, "ECE276A: read the IMU and take the yaw rate from its gyro.");
+  t.add("input", "use_imu", &input.use_imu, "ECE276A and ROS bags: read the IMU and take the yaw rate from its gyro.");
   t.add("input", "use_camera", &input.use_camera, "Read the RGB-D frames and build the floor texture map.");
   t.add("input", "max_seconds", &input.max_seconds, "Process only this many seconds from the start; 0 = all.");
 
@@ -31,11 +32,13 @@ OptionTable AppConfig::table() {
         "ODOM increments that move forward while the line's velocity is negative (an integrator that lost the "
         "sign) are reversed before use.");
 
+  bind_rosbag_options(t, rosbag);
+
   t.describe_section("odometry", "Encoders + IMU to motion (ECE276A).");
   t.add("odometry", "meters_per_tick", &odometry.meters_per_tick, "Wheel travel per encoder tick.");
   t.add("odometry", "track_width", &odometry.track_width,
         "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
-  t.add("odometry", "imu_cutoff_hz", &odometry.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables.");
+  t.add("odometry", "imu_cutoff_hz", &odometry.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables. Also for a ROS bag's IMU.");
 
   t.describe_section("motion_noise", "Odometry noise of the particle filter's prediction.");
   t.add("motion_noise", "xy_per_m", &motion_noise.xy_per_m, "Position noise (m) per metre travelled.");

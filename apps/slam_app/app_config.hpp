@@ -6,12 +6,13 @@
 #include "slam/odometry/wheel_odometry.hpp"
 #include "slam_stage.hpp"
 #include "refine_stage.hpp"
+#include "rosbag_input.hpp"
 #include "texture_stage.hpp"
 
 namespace slam::app {
 
 struct InputOptions {
-  std::string format = "ece276a";  ///< ece276a | carmen | rawlog
+  std::string format = "ece276a";  ///< ece276a | carmen | rawlog | rosbag
   std::string path;                ///< data folder (ece276a) or log file
   int dataset = 20;                ///< ECE276A set number <N>
   bool use_lidar = true;
@@ -38,6 +39,7 @@ struct AppConfig {
   InputOptions input;
   RobotOptions robot;
   CarmenInputOptions carmen;
+  RosbagInputOptions rosbag;
   odometry::OdometryOptions odometry;
   odometry::MotionNoise motion_noise;
   OutputOptions output;

@@ -12,6 +12,8 @@
 #include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
 #include "slam/io/rawlog.hpp"
+#include "slam/io/rosbag.hpp"
+#include "slam/odometry/imu_heading.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
@@ -59,18 +61,38 @@ io::SensorLog load_log(const AppConfig& c) {
     o.laser_yaw = c.robot.lidar_yaw;
     return io::load_carmen(o);
   }
+  if (c.input.format == "rosbag") {
+    io::RosbagOptions o = c.rosbag.bag;
+    o.path = c.input.path;
+    o.imu = c.input.use_imu;
+    o.laser_x = c.robot.lidar_x;
+    o.laser_y = c.robot.lidar_y;
+    o.laser_z = c.robot.lidar_z;
+    o.laser_yaw = c.robot.lidar_yaw;
+    return io::load_rosbag(o);
+  }
   return io::load_rawlog(c.input.path);
 }
 
 // The odometry pose at each scan: from the platform's ODOM reports
 // interpolated at the scan stamp (they can lead the pose stored with the
 // scan, as in the derived FR079 and ACES logs), or the pose stored with it.
-std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing) {
+// With IMU samples (use_imu), the reports' heading changes come from the gyro.
+std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing,
+                                                   bool use_imu, double imu_cutoff_hz) {
   std::size_t repaired = 0;
-  const auto reports = odometry::from_odometry_observations(log, repair_reversing, &repaired);
+  auto reports = odometry::from_odometry_observations(log, repair_reversing, &repaired);
   if (repaired > 0)
     log.warnings.push_back(log.source + ": " + std::to_string(repaired) +
                            " odometry increments moved forward while the velocity was negative; reversed them");
+  if (use_imu && !log.imu.empty() && reports.size() >= 2) {
+    std::size_t fallback = 0;
+    reports = odometry::with_imu_heading(reports, log.imu, imu_cutoff_hz, &fallback);
+    if (fallback > 0)
+      log.warnings.push_back(log.source + ": " + std::to_string(fallback) + " of " +
+                             std::to_string(reports.size() - 1) +
+                             " odometry intervals lie outside the IMU's samples; their heading is the odometry's");
+  }
   std::vector<odometry::TimedPose> out;
   out.reserve(log.scans.size());
   const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
@@ -140,7 +162,10 @@ void Pipeline::run() {
     }
   } else {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
-    dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
+    const bool bag = c.input.format == "rosbag";
+    dead_reckoning = odometry_at_scans(log, bag || c.carmen.odometry == "odom",
+                                       bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
+                                       bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }

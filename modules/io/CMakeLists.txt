@@ -1,4 +1,12 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(SQLite3 REQUIRED)
+find_package(fastcdr REQUIRED)
+# ROS 1 bag storage from Debian, without find_package(rosbag_storage) (it pulls
+# in ament's CMake and Python): its headers, and those of the libraries its
+# headers include (Debian nests them one folder deeper), and its libraries.
+set(ROS1_INCLUDE_DIRS /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
+    /usr/include/rcutils /usr/include/ament_index_cpp)
+set(ROS1_LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader)
 
 add_library(slam_io
   src/error.cpp
@@ -12,12 +20,19 @@ add_library(slam_io
   src/map_image.cpp
   src/carmen.cpp
   src/rawlog.cpp
+  src/ros_messages.cpp
+  src/bag_file.cpp
+  src/bag_ros1.cpp
+  src/bag_ros2.cpp
+  src/rosbag.cpp
 )
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
 target_link_libraries(slam_io
   PUBLIC mrpt::obs mrpt::poses
-  PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc)
+  PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc
+          SQLite::SQLite3 fastcdr ${ROS1_LIBRARIES})
+target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS})
 slam_warnings(slam_io)
 
 slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
@@ -26,3 +41,4 @@ slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
 slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
+slam_test(io_rosbag_test SOURCES src/rosbag_test.cpp src/ros_messages_test.cpp LIBS slam::io)
