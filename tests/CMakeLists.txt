@@ -10,3 +10,6 @@ add_dependencies(slam_app_cli_test slam_app)
 
 slam_test(carmen_accuracy_test SOURCES carmen_accuracy_test.cpp LIBS slam::eval)
 add_dependencies(carmen_accuracy_test slam_app)
+
+slam_test(rosbag_app_test SOURCES rosbag_app_test.cpp LIBS slam::eval slam::io mrpt::config)
+add_dependencies(rosbag_app_test slam_app)

@@ -445,3 +445,33 @@ TEST(RosbagRealData, Fr079MountComesFromTfStaticAndIntelCountsMatch) {
   EXPECT_EQ(intel.odometry.size(), 26915u);
   EXPECT_NEAR(intel.scans[0]->sensorPose.x(), 0.0, 1e-12);
 }
+
+TEST(RosbagRealData, AcesConvertedToRos2ReadsExactlyLikeTheRos1Bag) {
+  const std::string d = test::data_dir();
+  if (d.empty()) GTEST_SKIP() << "shared data not found (SLAM_DATA_DIR)";
+  const std::string bag = d + "/kuemmerle2009-slam-benchmark/aces.orig.bag";
+  const std::string out = test::temp_dir("rosbag_aces") + "/aces";
+  auto in = io::BagReader::open(bag);
+  auto w = io::BagWriter::create(out, io::BagFormat::ros2);
+  std::vector<std::string> names;
+  for (const auto& t : in->topics()) names.push_back(t.name);
+  in->read(names, [&](const io::BagMessage& m) { w->write(m.topic->name, m.receive_ns, m.message); });
+  w->close();
+  const auto a = load(bag), b = load(out);
+  ASSERT_EQ(a.scans.size(), 7374u);
+  ASSERT_EQ(b.scans.size(), a.scans.size());
+  for (std::size_t i = 0; i < a.scans.size(); ++i) {
+    ASSERT_EQ(a.scans[i]->timestamp, b.scans[i]->timestamp) << i;
+    ASSERT_EQ(a.scans[i]->sensorPose, b.scans[i]->sensorPose) << i;
+    for (std::size_t k = 0; k < a.scans[i]->getScanSize(); ++k) {
+      ASSERT_EQ(a.scans[i]->getScanRange(k), b.scans[i]->getScanRange(k)) << i;
+      ASSERT_EQ(a.scans[i]->getScanRangeValidity(k), b.scans[i]->getScanRangeValidity(k)) << i;
+    }
+  }
+  ASSERT_EQ(b.odometry.size(), a.odometry.size());
+  for (std::size_t i = 0; i < a.odometry.size(); ++i) {
+    ASSERT_EQ(a.odometry[i]->timestamp, b.odometry[i]->timestamp);
+    ASSERT_EQ(a.odometry[i]->odometry, b.odometry[i]->odometry);
+    ASSERT_EQ(a.odometry[i]->velocityLocal.vx, b.odometry[i]->velocityLocal.vx);
+  }
+}
