@@ -14,6 +14,7 @@ find_package(mrpt-poses REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(ZLIB REQUIRED)
+find_package(fastcdr REQUIRED)
 
 set(IO ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/io)
 add_compile_options(-Wall -Wextra)
@@ -28,13 +29,14 @@ add_library(fuzz_io STATIC
   ${IO}/src/npz.cpp
   ${IO}/src/sensor_log.cpp
   ${IO}/src/carmen.cpp
+  ${IO}/src/ros_messages.cpp
 )
 target_include_directories(fuzz_io PUBLIC ${IO}/include)
-target_link_libraries(fuzz_io PUBLIC mrpt::obs mrpt::poses PkgConfig::LIBZIP ZLIB::ZLIB)
+target_link_libraries(fuzz_io PUBLIC mrpt::obs mrpt::poses PkgConfig::LIBZIP ZLIB::ZLIB fastcdr)
 target_compile_options(fuzz_io PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io PUBLIC ${SANITIZE})
 
-foreach(target npy npz carmen)
+foreach(target npy npz carmen cdr)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_io)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

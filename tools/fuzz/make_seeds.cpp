@@ -1,5 +1,5 @@
 // Writes small valid inputs for the fuzz targets, and libFuzzer dictionaries:
-//   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf DIR/*.dict
+//   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf DIR/cdr/* DIR/*.dict
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +10,7 @@
 
 #include "slam/io/npy.hpp"
 #include "slam/io/npz.hpp"
+#include "slam/io/ros_messages.hpp"
 
 namespace fs = std::filesystem;
 using slam::io::NpyArray;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path dir = argv[1];
-  for (const char* sub : {"npy", "npz", "carmen"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"npy", "npz", "carmen", "cdr"}) fs::create_directories(dir / sub);
 
   const std::map<std::string, NpyArray> arrays = {
       {"f64", NpyArray::from_double({1.5, -2.0, 3.25}, {3})},
@@ -95,6 +96,40 @@ int main(int argc, char** argv) {
   write(dir / "carmen" / "radish.clf",
         "\3PARAM robot_front_laser_max 50 nohost 0\nPARAM robot_frontlaser_offset -0.04 nohost 0\n" + odom + flaser +
             "NEFF 12.5\nRLASER 2 1 1 0 0 0 0 0 0 100.15 bag 100.15\nTRUEPOS 1 2 3 4 5 6 1 h 1\n");
+
+  // CDR blobs as rosbag2 stores them; the first byte picks the type in fuzz_cdr
+  // (0 LaserScan, 1 Odometry, 2 TFMessage, 3 Imu).
+  namespace ros = slam::io::ros;
+  const auto cdr_seed = [&](const std::string& name, char type, const ros::Message& m) {
+    const auto b = ros::to_cdr(m);
+    write(dir / "cdr" / name, std::string(1, type) + std::string(b.begin(), b.end()));
+  };
+  ros::LaserScan cdr_scan;
+  cdr_scan.header.stamp = {1600000000, 5000};
+  cdr_scan.header.frame_id = "laser";
+  cdr_scan.angle_min = -1.5f;
+  cdr_scan.angle_increment = 0.5f;
+  cdr_scan.range_max = 30;
+  cdr_scan.ranges = {1, 2, 3, 4, 5, 6, 7};
+  cdr_scan.intensities = {9};
+  cdr_seed("scan", 0, cdr_scan);
+  ros::Odometry cdr_odom;
+  cdr_odom.header.frame_id = "odom";
+  cdr_odom.child_frame_id = "base_link";
+  cdr_odom.pose.position = {1, 2, 0};
+  cdr_odom.twist.linear.x = -0.3;
+  cdr_seed("odom", 1, cdr_odom);
+  ros::TFMessage cdr_tf;
+  cdr_tf.transforms.resize(2);
+  cdr_tf.transforms[0].header.frame_id = "odom";
+  cdr_tf.transforms[0].child_frame_id = "base_link";
+  cdr_tf.transforms[1].header.frame_id = "base_link";
+  cdr_tf.transforms[1].child_frame_id = "laser";
+  cdr_seed("tf", 2, cdr_tf);
+  ros::Imu cdr_imu;
+  cdr_imu.header.frame_id = "imu_link";
+  cdr_imu.angular_velocity.z = 0.1;
+  cdr_seed("imu", 3, cdr_imu);
 
   write(dir / "npy.dict",
         "\"\\x93NUMPY\"\n\"'descr'\"\n\"'fortran_order'\"\n\"'shape'\"\n\"True\"\n\"False\"\n\"'<f8'\"\n\"'>i2'\"\n"
