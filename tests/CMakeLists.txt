@@ -13,3 +13,8 @@ add_dependencies(carmen_accuracy_test slam_app)
 
 slam_test(rosbag_app_test SOURCES rosbag_app_test.cpp LIBS slam::eval slam::io mrpt::config)
 add_dependencies(rosbag_app_test slam_app)
+
+# tools/mcap2db3 (Python, PyPI mcap): skipped (exit 77) where the package is missing.
+add_test(NAME mcap2db3_test COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/mcap2db3/mcap2db3_test.py
+         ${CMAKE_SOURCE_DIR} $<TARGET_FILE:slam_app>)
+set_tests_properties(mcap2db3_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -14,15 +14,29 @@ packages=(
   libclass-loader-dev libament-index-cpp-dev
   libsqlite3-dev libfastcdr-dev
 )
-# Optional extras: the MRPT baseline for benchmarks (--with-baseline) and
-# clang for the fuzz targets (--with-fuzz).
+# Optional extras: the MRPT baseline for benchmarks (--with-baseline), clang
+# for the fuzz targets (--with-fuzz), and Foxglove's MCAP reader for
+# tools/mcap2db3 (--with-mcap; PyPI, as no C++ MCAP reader is packaged for Debian 12).
+with_mcap=0
 for arg in "$@"; do
   case "$arg" in
     --with-baseline) packages+=(mrpt-apps mrpt-common time bc) ;;
     --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --with-mcap) with_mcap=1 ;;
     *) echo "setup.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
+[ "$with_mcap" = 1 ] && ! python3 -m pip --version >/dev/null 2>&1 && packages+=(python3-pip)
+
+# Not fatal: without it only tools/mcap2db3 and its test (which then skips) are missing.
+install_mcap() {
+  [ "$with_mcap" = 1 ] || return 0
+  python3 -c 'import mcap' 2>/dev/null && return 0
+  echo "setup.sh: installing the Python package mcap (PyPI)"
+  python3 -m pip install --quiet "mcap==1.6.0" 2>/dev/null ||
+    python3 -m pip install --quiet --break-system-packages "mcap==1.6.0" ||
+    echo "setup.sh: warning: could not install the Python package mcap; tools/mcap2db3 will not run" >&2
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -30,6 +44,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup.sh: all ${#packages[@]} packages already installed"
+  install_mcap
   exit 0
 fi
 SUDO=""
@@ -38,3 +53,4 @@ echo "setup.sh: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_mcap
