@@ -18,8 +18,7 @@ std::unique_ptr<BagReader> BagReader::open(const std::string& path) {
   const fs::path p(path);
   if (fs::is_directory(p, ec) || p.extension() == ".yaml") return detail::open_ros2_bag(path);
   if (p.extension() == ".mcap")
-    fail(path, "MCAP storage: this program reads ROS 1 bags and rosbag2's sqlite3 storage (no maintained C++ MCAP "
-               "reader is packaged for Debian 12); convert with `ros2 bag convert` to storage_id sqlite3");
+    fail(path, std::string("MCAP storage: ") + detail::mcap_hint());
   // Otherwise by content: the extension of a crashed recorder's file (.bag.active) is no guide.
   char magic[16] = {};
   std::ifstream in(path, std::ios::binary);
@@ -32,8 +31,7 @@ std::unique_ptr<BagReader> BagReader::open(const std::string& path) {
     fail(path, "ROS 1 bag of an old format (" + std::string(magic, 12) + "); `rosbag fix` upgrades it to 2.0");
   if (got >= 16 && std::memcmp(magic, "SQLite format 3\0", 16) == 0) return detail::open_ros2_bag(path);
   if (got >= 5 && std::memcmp(magic, "\x89MCAP", 5) == 0)
-    fail(path, "MCAP file: this program reads ROS 1 bags and rosbag2's sqlite3 storage (no maintained C++ MCAP "
-               "reader is packaged for Debian 12); convert with `ros2 bag convert` to storage_id sqlite3");
+    fail(path, std::string("MCAP file: ") + detail::mcap_hint());
   fail(path, "not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a rosbag2 .db3, folder or metadata.yaml");
 }
 

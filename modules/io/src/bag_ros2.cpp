@@ -229,8 +229,7 @@ class Ros2Reader : public BagReader {
     const auto& info = y["rosbag2_bagfile_information"];
     const std::string storage = yaml_text(info, "storage_identifier");
     if (storage == "mcap")
-      fail(meta, "MCAP storage: this program reads rosbag2's sqlite3 storage only (no maintained C++ MCAP reader "
-                 "is packaged for Debian 12); convert with `ros2 bag convert` to storage_id sqlite3");
+      fail(meta, std::string("MCAP storage: ") + mcap_hint());
     if (!storage.empty() && storage != "sqlite3")
       fail(meta, "storage '" + storage + "' is not supported (only sqlite3)");
     const std::string compression = yaml_text(info, "compression_format");
