@@ -183,6 +183,13 @@ class Loader {
     if (topic == scan_topic_) {
       const auto& s = std::get<ros::LaserScan>(m.message);
       scans_.push_back({stamp(s.header, m.receive_ns), s});
+      // ROS 1 headers count messages per publisher: a count that runs backwards in
+      // receive order means the recording's order was not its stamps' order.
+      if (s.header.seq != 0 || any_seq_) {
+        any_seq_ = true;
+        if (s.header.seq < last_seq_) ++seq_back_;
+        last_seq_ = s.header.seq;
+      }
     } else if (topic == odom_topic_) {
       const auto& od = std::get<ros::Odometry>(m.message);
       odom_.push_back({stamp(od.header, m.receive_ns), od});
@@ -389,6 +396,10 @@ class Loader {
   }
 
   void finish_warnings() {
+    if (seq_back_)
+      warnings_.push_back(choose_.file() + ": the scans' header.seq runs backwards " + std::to_string(seq_back_) +
+                          " times in receive order: they were recorded in another order than their stamps' "
+                          "(read, as ROS tools do, in receive order)");
     if (zero_stamps_)
       warnings_.push_back(choose_.file() + ": " + std::to_string(zero_stamps_) +
                           " messages have a zero header stamp; used their receive time");
@@ -410,7 +421,9 @@ class Loader {
   std::vector<std::pair<double, ros::Imu>> imu_;
   std::vector<std::pair<double, CPose3D>> tf_odom_;
   std::map<std::string, Edge> static_, dynamic_;
-  std::size_t zero_stamps_ = 0, bad_imu_ = 0;
+  std::size_t zero_stamps_ = 0, bad_imu_ = 0, seq_back_ = 0;
+  bool any_seq_ = false;
+  std::uint32_t last_seq_ = 0;
 };
 
 }  // namespace

@@ -444,6 +444,10 @@ TEST(RosbagRealData, Fr079MountComesFromTfStaticAndIntelCountsMatch) {
   EXPECT_EQ(intel.scans.size(), 13631u);
   EXPECT_EQ(intel.odometry.size(), 26915u);
   EXPECT_NEAR(intel.scans[0]->sensorPose.x(), 0.0, 1e-12);
+  // Intel was recorded out of stamp order (its CARMEN log's 631 backward stamps): header.seq tells.
+  ASSERT_FALSE(intel.warnings.empty());
+  EXPECT_TRUE(has(intel.warnings[0], "header.seq runs backwards 674 times")) << intel.warnings[0];
+  EXPECT_TRUE(fr079.warnings.empty()) << fr079.warnings[0];
 }
 
 TEST(RosbagRealData, AcesConvertedToRos2ReadsExactlyLikeTheRos1Bag) {
