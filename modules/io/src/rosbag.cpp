@@ -146,7 +146,7 @@ class Loader {
     if (tf_odometry_ && (tf_topic_.empty() || count(tf_topic_) == 0))
       fail(bag_->path(), "no odometry: no nav_msgs/Odometry topic and no tf2_msgs/TFMessage topic; " +
                              detail::describe_topics(topics));
-    base_ = o_.base_frame.empty() ? (tf_odometry_ ? "base_link" : "") : o_.base_frame;
+    base_ = o_.base_frame.empty() ? (tf_odometry_ ? "base_link" : "") : strip(o_.base_frame);
 
     std::vector<std::string> wanted;
     for (const auto* t : {&scan_topic_, &odom_topic_, &static_topic_, &tf_topic_, &imu_topic_})
@@ -193,7 +193,7 @@ class Loader {
     } else if (topic == odom_topic_) {
       const auto& od = std::get<ros::Odometry>(m.message);
       odom_.push_back({stamp(od.header, m.receive_ns), od});
-      if (base_.empty() && !od.child_frame_id.empty()) base_ = od.child_frame_id;
+      if (base_.empty() && !od.child_frame_id.empty()) base_ = strip(od.child_frame_id);
     } else if (topic == imu_topic_) {
       imu_.push_back({stamp(std::get<ros::Imu>(m.message).header, m.receive_ns), std::get<ros::Imu>(m.message)});
     } else {
