@@ -18,6 +18,9 @@ void bind_rosbag_options(OptionTable& t, RosbagInputOptions& o) {
   t.add_choice("rosbag", "odometry", &b.odometry, {"odom", "tf"},
                "Odometry reports: the Odometry topic (the tf topic's transforms when the bag has none), or the "
                "odom -> base transforms on the tf topic. Interpolated at each scan's stamp.");
+  t.add_choice("rosbag", "order", &b.order, {"receive", "seq"},
+               "Order of the scans: the recorder's receive order (what ROS tools replay), or the publisher's by the "
+               "ROS 1 header.seq (a recording made out of stamp order, as Intel's; ROS 2 headers have no seq).");
   t.add("rosbag", "base_frame", &b.base_frame,
         "The robot's body frame; empty = the Odometry messages' child_frame_id (base_link without them).");
   t.add_choice("rosbag", "lidar_mount", &b.lidar_mount, {"tf", "robot"},

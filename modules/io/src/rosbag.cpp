@@ -126,6 +126,8 @@ class Loader {
       fail(bag_->path(), "empty bag: no messages (" + bag_->kind() + "; " + detail::describe_topics(topics) + ")");
     if (o_.odometry != "odom" && o_.odometry != "tf")
       fail(bag_->path(), "[rosbag] odometry must be 'odom' or 'tf', not '" + o_.odometry + "'");
+    if (o_.order != "receive" && o_.order != "seq")
+      fail(bag_->path(), "[rosbag] order must be 'receive' or 'seq', not '" + o_.order + "'");
     if (o_.lidar_mount != "tf" && o_.lidar_mount != "robot")
       fail(bag_->path(), "[rosbag] lidar_mount must be 'tf' or 'robot', not '" + o_.lidar_mount + "'");
     const RosbagOptions defaults;
@@ -248,6 +250,14 @@ class Loader {
   }
 
   void build_scans() {
+    if (o_.order == "seq") {
+      if (any_seq_)
+        std::stable_sort(scans_.begin(), scans_.end(),
+                         [](const auto& a, const auto& b) { return a.second.header.seq < b.second.header.seq; });
+      else
+        warnings_.push_back(choose_.file() + ": [rosbag] order = seq, but the scans' headers carry no seq (a ROS 2 "
+                            "bag?); kept the receive order");
+    }
     const std::string frame = strip(scans_.front().second.header.frame_id);
     std::string source;
     const auto from_bag = mount_of(frame, &source);
@@ -319,7 +329,8 @@ class Loader {
     if (log_.scans.empty()) fail(bag_->path(), "topic " + scan_topic_ + " has no scans with 2 or more beams");
     if (order.back)
       warnings_.push_back(choose_.file() + ": scan stamps run backwards " + std::to_string(order.back) +
-                          " times in receive order (max " + fmt(order.max_back) + " s); kept the bag's order");
+                          " times in " + (o_.order == "seq" && any_seq_ ? "header.seq" : "receive") + " order (max " +
+                          fmt(order.max_back) + " s); kept that order");
     if (short_scans) warnings_.push_back(choose_.file() + ": skipped " + std::to_string(short_scans) +
                                          " scans with fewer than 2 beams");
     if (frames_differ)
@@ -396,10 +407,10 @@ class Loader {
   }
 
   void finish_warnings() {
-    if (seq_back_)
+    if (seq_back_ && o_.order == "receive")
       warnings_.push_back(choose_.file() + ": the scans' header.seq runs backwards " + std::to_string(seq_back_) +
                           " times in receive order: they were recorded in another order than their stamps' "
-                          "(read, as ROS tools do, in receive order)");
+                          "(read, as ROS tools do, in receive order; [rosbag] order = seq keeps the recorded one)");
     if (zero_stamps_)
       warnings_.push_back(choose_.file() + ": " + std::to_string(zero_stamps_) +
                           " messages have a zero header stamp; used their receive time");

@@ -162,6 +162,12 @@ TEST_P(BothFormats, ReadsScansOdometryImuAndTheMountFromTfStatic) {
   // The IMU turned about z: its z rate is the body's.
   EXPECT_NEAR(log.imu[0]->get(mrpt::obs::IMU_WZ), 0.1, 1e-12);
   EXPECT_TRUE(log.warnings.empty()) << log.warnings.front();
+  // This recording's headers carry no seq, so the publisher's order cannot be had.
+  io::RosbagOptions o;
+  o.order = "seq";
+  const auto by_seq = load(path, o);
+  ASSERT_EQ(by_seq.warnings.size(), 1u);
+  EXPECT_TRUE(has(by_seq.warnings[0], "carry no seq")) << by_seq.warnings[0];
 }
 
 TEST_P(BothFormats, UpsideDownLidarMirrorsTheBeams) {
@@ -448,6 +454,13 @@ TEST(RosbagRealData, Fr079MountComesFromTfStaticAndIntelCountsMatch) {
   ASSERT_FALSE(intel.warnings.empty());
   EXPECT_TRUE(has(intel.warnings[0], "header.seq runs backwards 674 times")) << intel.warnings[0];
   EXPECT_TRUE(fr079.warnings.empty()) << fr079.warnings[0];
+  // In the publisher's order the stamps run backwards as in the CARMEN log made from the bag's file order.
+  io::RosbagOptions o;
+  o.order = "seq";
+  const auto recorded = load(k + "intel.orig.bag", o);
+  ASSERT_EQ(recorded.warnings.size(), 1u);
+  EXPECT_TRUE(has(recorded.warnings[0], "scan stamps run backwards 631 times in header.seq order"))
+      << recorded.warnings[0];
 }
 
 TEST(RosbagRealData, AcesConvertedToRos2ReadsExactlyLikeTheRos1Bag) {

@@ -29,6 +29,10 @@ struct RosbagOptions {
   /// laser_x/_y/_z/_yaw below.
   std::string lidar_mount = "tf";
   double laser_x = 0, laser_y = 0, laser_z = 0, laser_yaw = 0;
+  /// Order of the scans: "receive" = the recorder's receive order (what ROS
+  /// tools replay); "seq" = the publisher's order by ROS 1 header.seq (ROS 2
+  /// headers have none: then receive order, with a warning).
+  std::string order = "receive";
   /// Read the IMU topic's angular velocity (z in the body frame) into `imu`.
   bool imu = true;
 };
