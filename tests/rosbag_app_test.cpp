@@ -106,3 +106,21 @@ TEST(RosbagApp, RosbagIniKeepsCarmenIniSettings) {
     for (const auto& k : b) EXPECT_EQ(bag.read_string(section, k, ""), carmen.read_string(section, k, "")) << k;
   }
 }
+
+TEST(RosbagApp, AcesBagAsAccurateAsItsCarmenLog) {
+  // The benchmark's own ROS 1 bag, the mount from its /tf_static: the bounds of
+  // CarmenAccuracy.AcesWithTheShippedConfig (measured on the bag: 0.0374 m / 0.341 deg, seed 1).
+  const std::string data = slam::test::data_dir();
+  const std::string bench = data + "/kuemmerle2009-slam-benchmark";
+  const std::string bag = bench + "/aces.orig.bag", rel = bench + "/aces.relations";
+  if (data.empty() || !fs::exists(bag) || !fs::exists(rel)) GTEST_SKIP() << "benchmark data absent (" << bag << ")";
+  const std::string out = slam::test::temp_dir("rosbag_accuracy");
+  std::string text;
+  ASSERT_EQ(run_app("--ini " + ini + " --set input.path=" + bag + " --out " + out + " --quiet", &text), 0) << text;
+  const auto r = slam::eval::evaluate_relations(slam::eval::read_planar_tum(out + "/trajectory.tum"),
+                                                slam::eval::read_relations(rel));
+  EXPECT_EQ(r.unmatched, 0u);
+  EXPECT_EQ(r.evaluated, 1279u);
+  EXPECT_LT(r.trans.mean, 0.040) << "relation metric, m";
+  EXPECT_LT(r.rot_deg.mean, 0.38) << "relation metric, deg";
+}
