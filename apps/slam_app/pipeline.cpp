@@ -275,12 +275,14 @@ void Pipeline::run() {
   io::write_tum(dir + "dead_reckoning.tum", to_tum(dead_reckoning), "dead reckoning from encoders + IMU");
   {
     std::vector<io::Polyline> lines = {polyline(dead_reckoning, {0, 90, 255}, 2), polyline(estimate, {220, 0, 0}, 2)};
-    const io::GeoRef geo = io::fit_georef(lines, 0.02, 1.0);
+    // About 1 600 pixels on the long side whatever the run's extent (at most 5 mm per pixel).
+    const io::GeoRef geo = io::fit_georef(lines, 0.005, 1.0, 1600);
     io::ColorImage img;
     img.width = geo.width;
     img.height = geo.height;
     img.rgb.assign(static_cast<std::size_t>(geo.width) * geo.height * 3, 255);
     io::draw_polylines(img, geo, lines);
+    io::draw_scale_bar(img, geo);
     io::write_color_png(dir + "path.png", img);
   }
   stages.field("outputs_s", seconds_since(t0));

@@ -107,8 +107,12 @@ io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf::GridMap& map
   io::write_gray_image(dir + "map.pgm", g.width, g.height, pgm);
   if (cells) *cells = std::move(pgm);
   io::write_map_yaml(dir + "map.yaml", "map.pgm", g);
-  io::ColorImage img = grey_map(map, g);
-  io::draw_polylines(img, g, {polyline(dead_reckoning, {0, 90, 255}), polyline(estimate, {220, 0, 0})});
+  // map.png is for people: enlarged to read on a screen, the paths drawn at that scale, with a scale bar.
+  const int scale = io::view_scale(g);
+  const io::GeoRef view = io::scaled(g, scale);
+  io::ColorImage img = io::upscale(grey_map(map, g), scale);
+  io::draw_polylines(img, view, {polyline(dead_reckoning, {0, 90, 255}, 2), polyline(estimate, {220, 0, 0}, 2)});
+  io::draw_scale_bar(img, view);
   io::write_color_png(dir + "map.png", img);
   write_gridmap(dir + "map.gridmap", map);
   return g;

@@ -91,18 +91,23 @@ texture::TextureOptions builder_options(const TextureStageOptions& o) {
 io::Polyline path_line(const std::vector<io::TumPose>& traj) {
   io::Polyline l;
   l.rgb = {220, 0, 0};
-  l.thickness = 2;
+  l.thickness = 3;
   for (const auto& p : traj) l.xy.emplace_back(p.pose.x(), p.pose.y());
   return l;
 }
 
-// The texture over light grey (never-seen cells), with the trajectory on top.
+// The viewing image: the texture over light grey (never-seen cells), enlarged to read on a
+// screen, with the trajectory and a scale bar. texture.png stays one pixel per cell, as its yaml says.
 void write_texture_path(const std::string& path, const texture::TextureMap& map, const io::Polyline& line) {
   std::vector<std::uint8_t> alpha;
   io::ColorImage img = map.image(&alpha);
   for (std::size_t c = 0; c < alpha.size(); ++c)
     if (!alpha[c]) img.rgb[3 * c] = img.rgb[3 * c + 1] = img.rgb[3 * c + 2] = 205;
-  io::draw_polylines(img, map.geo(), {line});
+  const int scale = io::view_scale(map.geo());
+  const io::GeoRef view = io::scaled(map.geo(), scale);
+  img = io::upscale(img, scale);
+  io::draw_polylines(img, view, {line});
+  io::draw_scale_bar(img, view);
   io::write_color_png(path, img);
 }
 

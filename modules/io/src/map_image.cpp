@@ -60,6 +60,63 @@ void draw_points(ColorImage& image, const GeoRef& geo, const std::vector<std::pa
     cv::circle(m, to_pixel(geo, x, y), radius * 16, cv::Scalar(rgb[0], rgb[1], rgb[2]), cv::FILLED, cv::LINE_AA, 4);
 }
 
+int view_scale(const GeoRef& g, int min_long_side, int max_long_side) {
+  const int long_side = std::max(1, std::max(g.width, g.height));
+  int s = (min_long_side + long_side - 1) / long_side;
+  while (s > 1 && static_cast<long>(s) * long_side > max_long_side) --s;
+  return std::max(1, s);
+}
+
+GeoRef scaled(const GeoRef& g, int scale) {
+  GeoRef out = g;
+  out.resolution = g.resolution / scale;
+  out.width = g.width * scale;
+  out.height = g.height * scale;
+  return out;
+}
+
+ColorImage upscale(const ColorImage& img, int scale) {
+  if (scale <= 1) return img;
+  ColorImage out;
+  out.width = img.width * scale;
+  out.height = img.height * scale;
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  cv::Mat src(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.rgb.data()));
+  cv::Mat dst = wrap(out);
+  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_NEAREST);
+  return out;
+}
+
+void draw_scale_bar(ColorImage& image, const GeoRef& geo) {
+  if (image.width < 40 || image.height < 30 || !(geo.resolution > 0)) return;
+  // The longest 1-2-5 length that fits in a fifth of the width.
+  const double target = 0.2 * image.width * geo.resolution;
+  double length = 1e-3;
+  for (double decade = 1e-3; decade < 1e6; decade *= 10)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade <= target) length = m * decade;
+  const int bar = static_cast<int>(std::lround(length / geo.resolution));
+  const double font = std::clamp(image.width / 1600.0, 0.4, 1.5);
+  const int thick = std::max(1, static_cast<int>(std::lround(2 * font)));
+  char label[32];
+  if (length >= 1)
+    std::snprintf(label, sizeof label, "%g m", length);
+  else
+    std::snprintf(label, sizeof label, "%g cm", length * 100);
+  int baseline = 0;
+  const cv::Size text = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
+  const int pad = std::max(4, image.width / 200), x0 = pad * 2, y1 = image.height - pad * 2;
+  const int tick = std::max(4, text.height / 2);
+  cv::Mat m = wrap(image);
+  cv::rectangle(m, cv::Point(x0 - pad, y1 - tick - text.height - 3 * pad), cv::Point(x0 + std::max(bar, text.width) + pad, y1 + pad),
+                cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::line(m, cv::Point(x0, y1), cv::Point(x0 + bar, y1), cv::Scalar(0, 0, 0), thick);
+  cv::line(m, cv::Point(x0, y1), cv::Point(x0, y1 - tick), cv::Scalar(0, 0, 0), thick);
+  cv::line(m, cv::Point(x0 + bar, y1), cv::Point(x0 + bar, y1 - tick), cv::Scalar(0, 0, 0), thick);
+  cv::putText(m, label, cv::Point(x0, y1 - tick - pad), cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(0, 0, 0), thick,
+              cv::LINE_AA);
+}
+
 void write_map_yaml(const std::string& yaml_path, const std::string& image_file, const GeoRef& geo,
                     double occupied_thresh, double free_thresh, bool negate) {
   char buf[512];

@@ -46,3 +46,50 @@ TEST(MapImage, DrawsWhereTheWorldPointIs) {
   EXPECT_NE(yaml.find("image: m.pgm"), std::string::npos);
   EXPECT_NE(yaml.find("origin: [0.000000, 0.000000, 0.0]"), std::string::npos);
 }
+
+TEST(MapImage, ViewingScaleBlocksAndScaleBar) {
+  io::GeoRef g;
+  g.resolution = 0.05;
+  g.origin_x = -1;
+  g.origin_y = 2;
+  g.width = 256;
+  g.height = 192;
+  const int s = io::view_scale(g);
+  EXPECT_EQ(s, 7);  // 256 * 7 = 1792 >= 1600
+  EXPECT_EQ(io::view_scale(g, 1600, 1500), 5);  // capped: 256 * 5 = 1280
+  g.width = 5000;
+  EXPECT_EQ(io::view_scale(g), 1);
+  g.width = 256;
+  const auto v = io::scaled(g, s);
+  EXPECT_EQ(v.width, 256 * 7);
+  EXPECT_DOUBLE_EQ(v.resolution * 7, g.resolution);
+  EXPECT_DOUBLE_EQ(v.origin_x, g.origin_x);
+
+  io::ColorImage img;
+  img.width = g.width;
+  img.height = g.height;
+  img.rgb.assign(static_cast<std::size_t>(g.width) * g.height * 3, 128);
+  std::uint8_t* px = &img.rgb[(static_cast<std::size_t>(3) * g.width + 5) * 3];  // cell (col 5, row 3)
+  px[0] = 255;
+  px[1] = px[2] = 0;
+  const auto big = io::upscale(img, s);
+  ASSERT_EQ(big.width, v.width);
+  ASSERT_EQ(big.height, v.height);
+  for (int r = 3 * s; r < 4 * s; ++r)
+    for (int c = 5 * s; c < 6 * s; ++c) ASSERT_EQ(big.at(c, r)[0], 255) << r << " " << c;
+  EXPECT_EQ(big.at(6 * s, 3 * s)[0], 128);
+  EXPECT_EQ(big.at(5 * s, 4 * s)[0], 128);
+
+  // The bar is black on white in the lower-left corner; the rest is untouched.
+  auto bar = big;
+  io::draw_scale_bar(bar, v);
+  std::size_t black = 0, white = 0;
+  for (int r = bar.height - bar.height / 8; r < bar.height; ++r)
+    for (int c = 0; c < bar.width / 3; ++c) {
+      black += bar.at(c, r)[0] < 40;
+      white += bar.at(c, r)[0] > 250 && bar.at(c, r)[1] > 250;
+    }
+  EXPECT_GT(black, 500u);
+  EXPECT_GT(white, 5000u);
+  EXPECT_EQ(bar.at(bar.width - 1, 0)[0], big.at(bar.width - 1, 0)[0]);
+}

@@ -33,6 +33,22 @@ void draw_polylines(ColorImage& image, const GeoRef& geo, const std::vector<Poly
 void draw_points(ColorImage& image, const GeoRef& geo, const std::vector<std::pair<double, double>>& xy,
                  std::array<std::uint8_t, 3> rgb, int radius);
 
+/// Pictures for people. Map images are computed one pixel per cell (what
+/// map_server and the yaml files mean); the viewing images enlarge them by a
+/// whole factor so that each cell is a crisp block, draw the paths at that
+/// scale and add a scale bar.
+///
+/// The whole factor that brings the long side to at least `min_long_side`
+/// pixels without passing `max_long_side` (at least 1).
+int view_scale(const GeoRef& geo, int min_long_side = 1600, int max_long_side = 8192);
+/// The same area at `scale` image pixels per cell.
+GeoRef scaled(const GeoRef& geo, int scale);
+/// Nearest-neighbour enlargement: every pixel becomes a scale x scale block.
+ColorImage upscale(const ColorImage& image, int scale);
+/// A bar of a round length in metres (about a fifth of the image width) with
+/// its label, on a white box in the lower-left corner.
+void draw_scale_bar(ColorImage& image, const GeoRef& geo);
+
 /// ROS map_server YAML beside an image (`image` is written as a bare file name).
 void write_map_yaml(const std::string& yaml_path, const std::string& image_file, const GeoRef& geo,
                     double occupied_thresh = 0.65, double free_thresh = 0.196, bool negate = false);
