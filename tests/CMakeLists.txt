@@ -18,3 +18,6 @@ add_dependencies(rosbag_app_test slam_app)
 add_test(NAME mcap2db3_test COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/mcap2db3/mcap2db3_test.py
          ${CMAKE_SOURCE_DIR} $<TARGET_FILE:slam_app>)
 set_tests_properties(mcap2db3_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+slam_test(course_config_test SOURCES course_config_test.cpp LIBS slam::io)
+add_dependencies(course_config_test slam_app slam_sim)
