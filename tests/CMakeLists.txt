@@ -21,3 +21,9 @@ set_tests_properties(mcap2db3_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 slam_test(course_config_test SOURCES course_config_test.cpp LIBS slam::io)
 add_dependencies(course_config_test slam_app slam_sim)
+
+# The README's benchmark tables are generated from docs/bench/*.json: they must match.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME ReadmeTables COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/make_readme_tables.py --check)
+endif()

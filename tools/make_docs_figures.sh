@@ -5,14 +5,14 @@
 #   docs/demo_texture.png  floor texture map with the estimated path
 # Runs tools/run_demo.sh (set up, build, simulate once, slam_app into
 # out/demo; extra arguments go to slam_app, e.g. --set slam.particles=30) and
-# copies its map.png and texture_path.png. slam_app writes them at the map's
-# 5 cm cells, so the demo's 10 x 8 m floor gives ~200 x 160 px images; each
-# must stay under 200 KB for the README.
+# copies its map.png and texture_path.png: the viewing images, each 5 cm map
+# cell a block of pixels (the demo's 10 x 8 m floor gives ~1 800 x 1 300 px);
+# each must stay under 1 MB for the README.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/tools/run_demo.sh" "$@"
 mkdir -p "$root/docs"
-limit=$((200 * 1024))
+limit=$((1024 * 1024))
 copy() {  # source name in out/demo, target name in docs/
   local src="$root/out/demo/$1" dst="$root/docs/$2"
   [ -f "$src" ] || { echo "make_docs_figures: $src was not written" >&2; exit 1; }

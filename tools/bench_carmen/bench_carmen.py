@@ -20,6 +20,8 @@ module; the ratio of wall times. Writes OUT/results.md and OUT/results.json.
 import argparse, json, os, shutil, subprocess, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import bench_meta  # noqa: E402
 BUILD = os.environ.get("SLAM_BUILD_DIR", os.path.join(ROOT, "build"))
 APP = os.path.join(BUILD, "apps/slam_app/slam_app")
 EVAL = os.path.join(BUILD, "tools/slam_eval/slam_eval")
@@ -67,6 +69,25 @@ def log_duration(tum):
     return max(stamps) - min(stamps) if stamps else 0.0
 
 
+def row_key(r):
+    return (r["set"], r["tool"], r.get("input"), str(r.get("seed")), tuple(r.get("sets", [])))
+
+
+def merge_docs(path, meta, rows):
+    """docs file: {"runs": [{"meta", "results": rows}]}; this run's rows replace their keys' rows in older runs."""
+    runs = json.load(open(path))["runs"] if os.path.exists(path) else []
+    mine = {row_key(r) for r in rows}
+    kept = []
+    for run in runs:
+        run["results"] = [r for r in run["results"] if row_key(r) not in mine]
+        if run["results"]:
+            kept.append(run)
+    kept.append({"meta": meta, "results": rows})
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    json.dump({"runs": kept}, open(path + ".tmp", "w"), indent=1)
+    os.replace(path + ".tmp", path)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data", "kuemmerle2009-slam-benchmark"))
@@ -77,7 +98,10 @@ def main():
     ap.add_argument("--no-mrpt", action="store_true", help="skip MRPT's rbpf-slam (it takes minutes per log)")
     ap.add_argument("--mrpt-particles", type=int, default=20)
     ap.add_argument("--set", action="append", default=[], help="extra slam_app override, for experiments")
+    ap.add_argument("--docs", help="results file for the README (default docs/bench/carmen.json)")
+    ap.add_argument("--no-docs", action="store_true")
     a = ap.parse_args()
+    meta = bench_meta.start(sys.argv)
     if not os.path.isdir(a.data):
         sys.exit(f"bench_carmen: data folder {a.data} not found")
     for exe in (APP, EVAL):
@@ -161,7 +185,13 @@ def main():
                                                        os.path.join(out, "eval_mrpt_laser.json"), spec["laser_x"])
                 base["mrpt_wall_ratio"] = m["wall_s"] / base["wall_s"]
             rows.append(m)
-    json.dump(rows, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    for r in rows:
+        r["sets"] = list(a.set) if r["tool"] == "slam_app" else []
+    meta = bench_meta.finish(meta)
+    bench_meta.write(os.path.join(a.out, "results.json"), meta, rows)
+    docs = a.docs or (None if a.no_docs else os.path.join(ROOT, "docs", "bench", "carmen.json"))
+    if docs:
+        merge_docs(docs, meta, rows)
     lines = ["| data set | tool | input | seed | scans | processed | particles | wall s | load s | scans/s "
              "| x real time | peak RSS MiB | trans m (filter) | rot deg (filter) | MRPT wall / ours |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -87,6 +87,20 @@ TEST(TextureScore, KnownFrameScoresNearZeroAndIdentityDoesNot) {
   EXPECT_NEAR(shifted.best_shift_x, 0.1, 1e-9);
   EXPECT_NEAR(shifted.best_shift_y, 0.0, 1e-9);
   EXPECT_NEAR(shifted.mae_at_best_shift, right.mae, 0.5);
+
+  // A true floor map whose west half (x < 1.7 m) is free, the rest a wall: only the free
+  // half is compared, the other painted cells are counted off the floor.
+  cv::Mat occ(100, 120, CV_8U, cv::Scalar(0));
+  occ(cv::Rect(0, 0, 54, 100)).setTo(254);  // 5 cm cells from x = -1: columns 0..53 end at 1.7 m
+  cv::imwrite(dir + "/occ.png", occ);
+  std::ofstream(dir + "/occ.yaml") << "image: occ.png\nresolution: 0.05\norigin: [-1.0, -1.0, 0.0]\n";
+  const auto floor = slam::bench::read_map_image(dir + "/occ.yaml");
+  slam::bench::ScoreOptions on_floor;
+  on_floor.floor = &floor;
+  const auto half = slam::bench::score_texture(tex, truth, T, on_floor);
+  EXPECT_GT(half.cells, 600u);
+  EXPECT_LT(half.cells, 1400u);
+  EXPECT_EQ(half.cells + half.off_floor, right.cells);
   std::filesystem::remove_all(dir);
 }
 
