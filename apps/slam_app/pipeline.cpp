@@ -247,9 +247,12 @@ void Pipeline::run() {
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
                           dead_reckoning.size() == log.scans.size();
   if (c.refine.enabled && !run_refine) {
-    warnings.push_back(std::string("[refine] enabled but not run (") +
-                       (!run_slam ? "no SLAM stage" : g_stop_requested ? "interrupted" : "the odometry does not cover every scan") +
-                       "); not written: trajectory_filter.tum; the estimate is the " + (run_slam ? "filter's" : "dead reckoning"));
+    const char* why = !run_slam           ? "no SLAM stage"
+                      : g_stop_requested ? "interrupted"
+                                         : "the odometry does not cover every scan";
+    warnings.push_back(std::string("[refine] enabled but not run (") + why +
+                       "); not written: trajectory_filter.tum; the estimate is the " +
+                       (run_slam ? "filter's" : "dead reckoning"));
     print_warnings();
   }
   if (run_refine) {

@@ -199,7 +199,8 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
                          " s ([texture] rgb_pair_tolerance) and were skipped");
   if (pairing.outside_trajectory > 0)
     r.warnings.push_back("texture: " + std::to_string(pairing.outside_trajectory) + " of " +
-                         std::to_string(pairing.frames) + " RGB-D frames lie outside the trajectory's time span and were skipped");
+                         std::to_string(pairing.frames) +
+                         " RGB-D frames lie outside the trajectory's time span and were skipped");
   if (s.frames == 0)
     r.warnings.push_back("texture: no frame was textured; texture.png is empty" +
                          std::string(o.export_3d ? " and the 3-D exports hold lidar rays only" : ""));

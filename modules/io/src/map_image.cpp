@@ -108,8 +108,8 @@ void draw_scale_bar(ColorImage& image, const GeoRef& geo) {
   const int pad = std::max(4, image.width / 200), x0 = pad * 2, y1 = image.height - pad * 2;
   const int tick = std::max(4, text.height / 2);
   cv::Mat m = wrap(image);
-  cv::rectangle(m, cv::Point(x0 - pad, y1 - tick - text.height - 3 * pad), cv::Point(x0 + std::max(bar, text.width) + pad, y1 + pad),
-                cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(m, cv::Point(x0 - pad, y1 - tick - text.height - 3 * pad),
+                cv::Point(x0 + std::max(bar, text.width) + pad, y1 + pad), cv::Scalar(255, 255, 255), cv::FILLED);
   cv::line(m, cv::Point(x0, y1), cv::Point(x0 + bar, y1), cv::Scalar(0, 0, 0), thick);
   cv::line(m, cv::Point(x0, y1), cv::Point(x0, y1 - tick), cv::Scalar(0, 0, 0), thick);
   cv::line(m, cv::Point(x0 + bar, y1), cv::Point(x0 + bar, y1 - tick), cv::Scalar(0, 0, 0), thick);

@@ -66,14 +66,20 @@ std::array<double, 3> array3(const std::string& json, const std::string& key) {
   return v;
 }
 
+// The truth and a texture of it seen through the frame T (written into `dir`).
+const CPose2D T(0.7, 0.4, 4.0 * M_PI / 180.0);
+slam::bench::MapImage write_truth_and_texture(const std::string& dir) {
+  write_truth(dir);
+  auto truth = slam::bench::read_map_image(dir + "/truth.yaml");
+  write_texture(dir, truth, T);
+  return truth;
+}
+
 }  // namespace
 
 TEST(TextureScore, KnownFrameScoresNearZeroAndIdentityDoesNot) {
   const std::string dir = slam::test::temp_dir("texture_score");
-  write_truth(dir);
-  const auto truth = slam::bench::read_map_image(dir + "/truth.yaml");
-  const CPose2D T(0.7, 0.4, 4.0 * M_PI / 180.0);
-  write_texture(dir, truth, T);
+  const auto truth = write_truth_and_texture(dir);
   const auto tex = slam::bench::read_map_image(dir + "/texture.yaml");
   const auto right = slam::bench::score_texture(tex, truth, T, {});
   const auto wrong = slam::bench::score_texture(tex, truth, CPose2D(), {});
@@ -106,10 +112,7 @@ TEST(TextureScore, KnownFrameScoresNearZeroAndIdentityDoesNot) {
 
 TEST(TextureErrorCli, AlignmentUndoesAMapRotationThePlacementMisses) {
   const std::string dir = slam::test::temp_dir("texture_error_cli");
-  write_truth(dir);
-  const auto truth = slam::bench::read_map_image(dir + "/truth.yaml");
-  const CPose2D T(0.7, 0.4, 4.0 * M_PI / 180.0);
-  write_texture(dir, truth, T);
+  write_truth_and_texture(dir);
   // The true path and the estimate in the texture's frame (truth = T (+) estimate), except that
   // the estimate's first pose is 6 degrees off: placing the map by it rotates the whole map.
   std::vector<slam::io::TumPose> gt, est;
