@@ -74,6 +74,10 @@ TEST(TextureStage, WritesTextureAndCountsFrames) {
   EXPECT_NE(r.summary_json.find("\"unpaired_frames\":1"), std::string::npos) << r.summary_json;
   EXPECT_NE(r.summary_json.find("\"frames_outside_trajectory\":1"), std::string::npos) << r.summary_json;
   EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
+  // Frames asked for but not textured are warnings, not just counts.
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_NE(r.warnings[0].find("1 of 4 RGB-D frames have no RGB frame within"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[1].find("1 of 4 RGB-D frames lie outside the trajectory"), std::string::npos) << r.warnings[1];
   for (const char* f : {"texture.png", "texture.yaml", "texture_path.png"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   EXPECT_FALSE(fs::exists(dir + "/cloud.pcd"));  // export_3d is off by default
   const auto yaml = read(dir + "/texture.yaml");
@@ -112,6 +116,15 @@ TEST(TextureStage, OccupancyGridAndTumTrajectoryAreUsed) {
   EXPECT_EQ(img.width, 80);
   EXPECT_EQ(img.height, 60);
   for (const char* f : {"floor.pcd", "cloud.pcd", "map.bt", "map_color.ot"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+
+  // The map's cells limit the paint: with every cell occupied (map_server 0) nothing is painted.
+  const std::vector<std::uint8_t> walls(80 * 60, 0);
+  const auto r3 = run_texture_stage(o, log, estimate, &grid, &walls, dir, true);
+  EXPECT_NE(r3.summary_json.find("\"paint_cells\":\"free\""), std::string::npos) << r3.summary_json;
+  EXPECT_NE(r3.summary_json.find("\"observed_cells\":0"), std::string::npos) << r3.summary_json;
+  o.paint_cells = "all";
+  const auto r4 = run_texture_stage(o, log, estimate, &grid, &walls, dir, true);
+  EXPECT_EQ(r4.summary_json.find("\"observed_cells\":0"), std::string::npos) << r4.summary_json;
 }
 
 TEST(TextureStage, MissingTrajectoryFileIsAnInputError) {
