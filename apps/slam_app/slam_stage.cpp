@@ -1,6 +1,6 @@
 #include "slam_stage.hpp"
 
-#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/io/CMemoryStream.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include <chrono>
@@ -72,15 +72,14 @@ io::ColorImage grey_map(const rbpf::GridMap& map, const io::GeoRef& g) {
   return img;
 }
 
+// Serialised in memory and written by io::write_gzip_file, which checks every
+// write and the close (MRPT's gzip file stream does not check the close).
 void write_gridmap(const std::string& path, const rbpf::GridMap& map) {
-  io::AtomicFile file(path);
-  {
-    mrpt::io::CFileGZOutputStream out(file.temp_path());
-    if (!out.fileOpenCorrectly()) io::fail(path, "cannot open for writing");
-    const auto grid = map.to_mrpt();
-    mrpt::serialization::archiveFrom(out) << grid;
-  }
-  file.commit();
+  mrpt::io::CMemoryStream buffer;
+  const auto grid = map.to_mrpt();
+  mrpt::serialization::archiveFrom(buffer) << grid;
+  io::write_gzip_file(path, std::string_view(static_cast<const char*>(buffer.getRawBufferData()),
+                                             static_cast<std::size_t>(buffer.getTotalBytesCount())));
 }
 
 void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSlam& slam,

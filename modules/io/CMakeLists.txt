@@ -2,6 +2,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 
 add_library(slam_io
   src/error.cpp
+  src/address_space_cap.cpp
   src/atomic_file.cpp
   src/npy.cpp
   src/npz.cpp

@@ -29,6 +29,10 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxAbsStamp = 1e11;
 // No laser measures kilometres; larger values are corrupt (and overflow float).
 constexpr double kMaxAbsRange = 1e6;
+// The longest real lines (ROBOTLASER1 with a few thousand beams and
+// remissions) are tens of KiB; a longer "line" is not CARMEN text (a binary
+// file, /dev/zero) and must not grow a buffer without bound.
+constexpr std::size_t kMaxLineBytes = 4 << 20;
 
 // Message types we know and deliberately do not use.
 bool known_skipped(std::string_view type) {
@@ -98,6 +102,7 @@ class Parser {
 
   void line(std::string_view text, std::size_t number) {
     line_ = number;
+    if (text.size() > kMaxLineBytes) too_long();
     split(text, tok_);
     if (tok_.empty() || tok_[0].front() == '#') {
       if (!tok_.empty()) comment(text);
@@ -199,6 +204,14 @@ class Parser {
   }
 
   void skip_rear(std::string_view) { ++rear_skipped_; }
+
+ public:
+  [[noreturn]] void too_long() const {
+    bad("longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB without a line break: not a CARMEN text log");
+  }
+  void set_line(std::size_t number) { line_ = number; }
+
+ private:
 
   // Ranges in fields [first, first + n) into a scan spanning `aperture`,
   // whose first beam points `start_yaw` + aperture/2 off the laser's axis.
@@ -413,6 +426,10 @@ SensorLog load_carmen(const CarmenOptions& options) {
     for (std::size_t nl; (nl = pending.find('\n', start)) != std::string::npos; start = nl + 1)
       parser.line(std::string_view(pending).substr(start, nl - start), ++number);
     pending.erase(0, start);
+    if (pending.size() > kMaxLineBytes) {
+      parser.set_line(number + 1);
+      parser.too_long();
+    }
   }
   if (!pending.empty()) parser.line(pending, ++number);
   return parser.finish();

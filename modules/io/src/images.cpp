@@ -10,25 +10,33 @@
 namespace slam::io {
 namespace {
 
+// Encoded in memory and written by write_file, so a full disk is an error
+// (cv::imwrite does not check every write of its encoders).
 void write_mat(const std::string& path, const cv::Mat& m) {
-  AtomicFile f(path);
+  std::vector<std::uint8_t> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(f.temp_path(), m);
+    ok = cv::imencode(std::filesystem::path(path).extension().string(), m, bytes);
   } catch (const cv::Exception& e) {
-    fail(path, std::string("cannot write image: ") + e.what());
+    fail(path, std::string("cannot encode image: ") + e.what());
   }
-  if (!ok) fail(path, "cannot write image");
-  f.commit();
+  if (!ok) fail(path, "cannot encode image");
+  write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat read_mat(const std::string& path, int flags) {
-  if (!std::filesystem::exists(path)) fail(path, "image not found");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) fail(path, "image not found");
+  if (std::filesystem::is_directory(status)) fail(path, "is a directory, not an image");
+  if (!std::filesystem::is_regular_file(status)) fail(path, "is not a regular file, not an image");
   cv::Mat m;
   try {
     m = cv::imread(path, flags);
   } catch (const cv::Exception& e) {
     fail(path, std::string("unreadable image: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    fail(path, "unreadable image: its header declares more pixels than memory holds");
   }
   if (m.empty()) fail(path, "unreadable or corrupt image");
   return m;

@@ -2,6 +2,7 @@
 
 #include <zip.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,8 @@
 
 namespace slam::io {
 namespace {
+
+constexpr std::uint64_t kMaxInflateRatio = 1032;
 
 struct ZipCloser {
   void operator()(zip_t* z) const { zip_discard(z); }
@@ -28,7 +31,10 @@ std::string zip_error_text(int code) {
 }  // namespace
 
 NpzFile NpzFile::read(const std::string& path) {
-  if (!std::filesystem::exists(path)) fail(path, "file not found");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) fail(path, "file not found");
+  if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a .npz file");
   int err = 0;
   ZipPtr z(zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &err));
   if (!z) fail(path, "not a readable .npz (zip) archive: " + zip_error_text(err));
@@ -39,23 +45,43 @@ NpzFile NpzFile::read(const std::string& path) {
     zip_stat_t st;
     zip_stat_init(&st);
     if (zip_stat_index(z.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) ||
-        !(st.valid & ZIP_STAT_SIZE))
+        !(st.valid & ZIP_STAT_SIZE) || !(st.valid & ZIP_STAT_COMP_SIZE))
       fail(path, "cannot read entry " + std::to_string(i) + " of the archive");
     std::string name = st.name;
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) name.resize(name.size() - 4);
-    // Guard against absurd sizes in a corrupt directory before allocating.
-    if (st.size > (1ull << 34)) fail(path, "entry '" + name + "' claims an implausible size");
+    // A zip bomb, or a corrupt directory: deflate cannot expand data more
+    // than 1032:1, so a larger declared size is a lie and must not size a buffer.
+    if (st.size > kMaxInflateRatio * st.comp_size + 64)
+      fail(path, "entry '" + name + "' declares " + std::to_string(st.size) + " bytes from " +
+                     std::to_string(st.comp_size) + " compressed (more than " + std::to_string(kMaxInflateRatio) +
+                     ":1): corrupt archive");
     zip_file_t* f = zip_fopen_index(z.get(), static_cast<zip_uint64_t>(i), 0);
     if (!f) fail(path, "cannot open entry '" + name + "': " + zip_strerror(z.get()));
-    std::vector<std::uint8_t> buf(static_cast<std::size_t>(st.size));
-    zip_int64_t got = buf.empty() ? 0 : zip_fread(f, buf.data(), buf.size());
-    // Reading past the declared size detects a mismatch; the CRC is checked at close.
-    std::uint8_t extra;
-    const zip_int64_t more = zip_fread(f, &extra, 1);
-    const int close_err = zip_fclose(f);
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size || more != 0 || close_err != 0)
-      fail(path, "entry '" + name + "' is corrupt or truncated");
-    out.arrays_.emplace(name, parse_npy(buf.data(), buf.size(), path + ": key '" + name + "'"));
+    // Read in bounded chunks, so memory follows the data actually there, not
+    // the size the directory claims; reading past that size detects a mismatch.
+    std::vector<std::uint8_t> buf;
+    bool bad = false;
+    for (;;) {
+      const std::size_t chunk = 1 << 20, used = buf.size();
+      buf.resize(used + chunk);
+      const zip_int64_t got = zip_fread(f, buf.data() + used, chunk);
+      if (got < 0) {
+        bad = true;
+        break;
+      }
+      buf.resize(used + static_cast<std::size_t>(got));
+      if (got == 0 || buf.size() > st.size) break;
+    }
+    const int close_err = zip_fclose(f);  // checks the CRC
+    if (bad || buf.size() != st.size || close_err != 0) fail(path, "entry '" + name + "' is corrupt or truncated");
+    buf.shrink_to_fit();
+    // An entry we cannot read (a string or object array, say) fails only
+    // when a caller asks for it: unused keys must not reject the file.
+    try {
+      out.arrays_.emplace(name, parse_npy(buf.data(), buf.size(), path + ": key '" + name + "'"));
+    } catch (const InputError& e) {
+      out.unreadable_.emplace(name, e.what());
+    }
   }
   return out;
 }
@@ -63,8 +89,10 @@ NpzFile NpzFile::read(const std::string& path) {
 const NpyArray& NpzFile::at(const std::string& key) const {
   auto it = arrays_.find(key);
   if (it == arrays_.end()) {
+    const auto bad = unreadable_.find(key);
+    if (bad != unreadable_.end()) throw InputError(bad->second);
     std::string have;
-    for (const auto& [k, v] : arrays_) have += (have.empty() ? "" : ", ") + k;
+    for (const auto& k : keys()) have += (have.empty() ? "" : ", ") + k;
     fail(path_, "missing key '" + key + "' (has: " + (have.empty() ? "nothing" : have) + ")");
   }
   return it->second;
@@ -73,6 +101,8 @@ const NpyArray& NpzFile::at(const std::string& key) const {
 std::vector<std::string> NpzFile::keys() const {
   std::vector<std::string> k;
   for (const auto& [name, a] : arrays_) k.push_back(name);
+  for (const auto& [name, e] : unreadable_) k.push_back(name);
+  std::sort(k.begin(), k.end());
   return k;
 }
 

@@ -1,8 +1,7 @@
 #include "slam/io/rawlog.hpp"
 
 #include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/io/CMemoryStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
@@ -14,6 +13,7 @@
 #include <map>
 #include <memory>
 
+#include "address_space_cap.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
 
@@ -45,12 +45,15 @@ std::string mrpt_message(const std::exception& e) {
 
 // MRPT's gzip stream reads a truncated file as a clean end, so check that the
 // gzip container (if it is one) is complete: zlib reports a cut or a bad CRC.
-void check_gzip_complete(const std::string& path) {
+// Returns the size of the content (decompressed, for gzip).
+std::uint64_t check_gzip_complete(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t file_size = std::filesystem::file_size(path, ec);
   {
     std::ifstream f(path, std::ios::binary);
     unsigned char magic[2] = {0, 0};
     f.read(reinterpret_cast<char*>(magic), 2);
-    if (!f || magic[0] != 0x1f || magic[1] != 0x8b) return;
+    if (!f || magic[0] != 0x1f || magic[1] != 0x8b) return ec ? 0 : file_size;
   }
   struct Closer {
     void operator()(gzFile_s* g) const { gzclose(g); }
@@ -58,13 +61,21 @@ void check_gzip_complete(const std::string& path) {
   std::unique_ptr<gzFile_s, Closer> g(gzopen(path.c_str(), "rb"));
   if (!g) fail(path, "cannot open the rawlog");
   std::vector<char> buf(1 << 20);
+  std::uint64_t total = 0;
   for (;;) {
     const int got = gzread(g.get(), buf.data(), static_cast<unsigned>(buf.size()));
     int err = Z_OK;
     const char* msg = gzerror(g.get(), &err);
     if (got < 0 || err != Z_OK) fail(path, std::string("truncated or corrupt gzip data (zlib: ") + msg + ")");
-    if (got == 0) return;
+    if (got == 0) return total;
+    total += static_cast<std::uint64_t>(got);
   }
+}
+
+// Loaded MRPT observations take about 6x their serialised size (Intel: 19 MB
+// of rawlog, 110 MB in memory); this leaves room for that and more.
+std::size_t decoding_budget(std::uint64_t content_bytes) {
+  return (std::size_t{512} << 20) + 16 * static_cast<std::size_t>(content_bytes);
 }
 
 class Reader {
@@ -186,10 +197,15 @@ SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail(path, "file not found");
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a rawlog");
+  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "is not a regular file, not a rawlog");
+  const std::uint64_t content_bytes = check_gzip_complete(path);
   mrpt::io::CFileGZInputStream in;
   if (!in.open(path)) fail(path, "cannot open the rawlog");
   auto archive = mrpt::serialization::archiveFrom(in);
   Reader reader(path, options);
+  // MRPT's deserialisers resize containers to counts read from the file, so
+  // one corrupt byte can ask for gigabytes: cap what decoding may allocate.
+  const AddressSpaceCap cap(decoding_budget(content_bytes));
   std::size_t index = 0;
   // One object at a time, so large files stream.
   for (;; ++index) {
@@ -202,12 +218,17 @@ SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
     } catch (const mrpt::serialization::CExceptionEOF&) {
       if (in.getPosition() == start && in.checkEOF()) break;
       fail(path, "truncated rawlog: object #" + std::to_string(index) + " ends early");
+    } catch (const std::bad_alloc&) {
+      fail(path, "corrupt rawlog at object #" + std::to_string(index) + ": it declares more data than " +
+                     (cap.budget() ? "the " + std::to_string(cap.budget() >> 20) + " MiB allowed for decoding"
+                                   : std::string("memory holds")));
     } catch (const std::exception& e) {
+      if (std::string(e.what()).find("bad_alloc") != std::string::npos)
+        fail(path, "corrupt rawlog at object #" + std::to_string(index) + ": it declares more data than memory holds");
       fail(path, "corrupt or truncated rawlog at object #" + std::to_string(index) + " (" + mrpt_message(e) + ")");
     }
     reader.object(obj);
   }
-  check_gzip_complete(path);
   return reader.finish();
 }
 
@@ -216,20 +237,11 @@ void write_rawlog(const SensorLog& log, const std::string& path, const std::vect
   if (odometry_at_scans.size() != log.scans.size())
     throw std::invalid_argument("write_rawlog: " + std::to_string(odometry_at_scans.size()) +
                                 " odometry poses for " + std::to_string(log.scans.size()) + " scans");
-  AtomicFile file(path);
+  // Serialised in memory, then written by write_file, which checks every
+  // write and the close (MRPT's file streams do not check the close).
+  mrpt::io::CMemoryStream buffer;
   try {
-    // Level 0 writes a plain file (MRPT's gzip stream would still wrap it).
-    std::unique_ptr<mrpt::io::CStream> out;
-    if (options.gzip_level > 0) {
-      auto gz = std::make_unique<mrpt::io::CFileGZOutputStream>();
-      if (!gz->open(file.temp_path(), options.gzip_level)) fail(path, "cannot write output");
-      out = std::move(gz);
-    } else {
-      auto plain = std::make_unique<mrpt::io::CFileOutputStream>();
-      if (!plain->open(file.temp_path())) fail(path, "cannot write output");
-      out = std::move(plain);
-    }
-    auto archive = mrpt::serialization::archiveFrom(*out);
+    auto archive = mrpt::serialization::archiveFrom(buffer);
     for (std::size_t i = 0; i < log.scans.size(); ++i) {
       const auto& scan = log.scans[i];
       const CPose2D increment = i == 0 ? CPose2D() : odometry_at_scans[i] - odometry_at_scans[i - 1];
@@ -249,13 +261,13 @@ void write_rawlog(const SensorLog& log, const std::string& path, const std::vect
       }
       archive << acts << sf;
     }
-    out.reset();  // closes (and flushes) the file
-  } catch (const InputError&) {
-    throw;
   } catch (const std::exception& e) {
-    fail(path, "cannot write the rawlog (" + mrpt_message(e) + ")");
+    fail(path, "cannot serialise the rawlog (" + mrpt_message(e) + ")");
   }
-  file.commit();
+  const std::string_view bytes(static_cast<const char*>(buffer.getRawBufferData()),
+                               static_cast<std::size_t>(buffer.getTotalBytesCount()));
+  if (options.gzip_level > 0) write_gzip_file(path, bytes, options.gzip_level);
+  else write_file(path, bytes);
 }
 
 }  // namespace slam::io

@@ -1,6 +1,7 @@
 #include "slam/texture/fast_png.hpp"
 
 #include <libdeflate.h>
+#include <sys/stat.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -25,12 +26,20 @@ Buffers& buffers() {
   return b;
 }
 
+// Frames are well below this; anything larger is left to the io readers.
+constexpr long kMaxFileBytes = 256L << 20;
+
 bool read_file(const std::string& path, std::vector<std::uint8_t>& data) {
+  struct stat st {};
+  // Not a regular file (a directory named like a frame, a device): the io
+  // readers give the error message.
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size <= 0 || st.st_size > kMaxFileBytes)
+    return false;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
   bool ok = std::fseek(f, 0, SEEK_END) == 0;
   const long size = ok ? std::ftell(f) : -1;
-  ok = ok && size > 0 && std::fseek(f, 0, SEEK_SET) == 0;
+  ok = ok && size > 0 && size <= kMaxFileBytes && std::fseek(f, 0, SEEK_SET) == 0;
   if (ok) {
     data.resize(static_cast<std::size_t>(size));
     ok = std::fread(data.data(), 1, data.size(), f) == data.size();
@@ -124,6 +133,9 @@ bool decode(const std::string& path, int want_depth, int want_color, int channel
   }
   const std::size_t bpp = static_cast<std::size_t>(channels) * (want_depth / 8);
   const std::size_t row = bpp * w;
+  // Deflate expands at most 1032:1: a header declaring more pixels than its
+  // data can hold is corrupt, and must not size the buffer.
+  if ((row + 1) * h > 1032 * b.idat.size() + 1024) return false;
   b.raw.resize((row + 1) * h);
   if (libdeflate_zlib_decompress(b.inflater.get(), b.idat.data(), b.idat.size(), b.raw.data(), b.raw.size(),
                                  nullptr) != LIBDEFLATE_SUCCESS)

@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <sstream>
 #include <tuple>
 
 #include "slam/io/atomic_file.hpp"
@@ -109,16 +110,13 @@ void OctomapBuilder::write(const std::string& bt_path, const std::string& color_
   trees_->occupancy.prune();
   trees_->color.updateInnerOccupancy();
   trees_->color.prune();
-  {
-    io::AtomicFile f(bt_path);
-    if (!trees_->occupancy.writeBinary(f.temp_path())) io::fail(bt_path, "cannot write the octree");
-    f.commit();
-  }
-  {
-    io::AtomicFile f(color_ot_path);
-    if (!trees_->color.write(f.temp_path())) io::fail(color_ot_path, "cannot write the colour octree");
-    f.commit();
-  }
+  // Serialised in memory and written by io::write_file, which checks every
+  // write and the close (OctoMap's file writers do not).
+  std::ostringstream bt, ot;
+  if (!trees_->occupancy.writeBinary(bt)) io::fail(bt_path, "cannot serialise the octree");
+  if (!trees_->color.write(ot)) io::fail(color_ot_path, "cannot serialise the colour octree");
+  io::write_file(bt_path, bt.str());
+  io::write_file(color_ot_path, ot.str());
 }
 
 }  // namespace slam::texture

@@ -10,13 +10,18 @@ namespace slam::io {
 /// All arrays of a `.npz` file, by key (the entry name without ".npy").
 class NpzFile {
  public:
-  /// Reads every entry; throws InputError naming the file on any problem.
+  /// Reads every entry; throws InputError naming the file for a missing or
+  /// corrupt archive, or an entry whose declared size its compressed data
+  /// cannot hold (a zip bomb). An entry that is not a readable array (a
+  /// string or object array, say) is an error only when asked for.
   static NpzFile read(const std::string& path);
 
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const { return arrays_.count(key) != 0; }
-  /// The array or an InputError "<file>: missing key '<key>'".
+  /// The array or an InputError "<file>: missing key '<key>'" (or why the
+  /// entry could not be read).
   const NpyArray& at(const std::string& key) const;
+  /// Every entry's key, readable or not.
   std::vector<std::string> keys() const;
 
   // Checked accessors: each throws InputError naming file and key.
@@ -30,6 +35,7 @@ class NpzFile {
  private:
   std::string path_;
   std::map<std::string, NpyArray> arrays_;
+  std::map<std::string, std::string> unreadable_;  ///< key -> why parse_npy refused it
 };
 
 /// Writes arrays as a `.npz` that numpy.load reads. `compress` chooses
