@@ -31,11 +31,15 @@ OptionTable AppConfig::table() {
         "ODOM increments that move forward while the line's velocity is negative (an integrator that lost the "
         "sign) are reversed before use.");
 
-  t.describe_section("odometry", "Encoders + IMU to motion (ECE276A).");
+  t.describe_section("odometry", "Encoders + IMU to motion (ECE276A); max_speed applies to every format.");
   t.add("odometry", "meters_per_tick", &odometry.meters_per_tick, "Wheel travel per encoder tick.");
   t.add("odometry", "track_width", &odometry.track_width,
         "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
   t.add("odometry", "imu_cutoff_hz", &odometry.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables.");
+  t.add("odometry", "max_speed", &odometry.max_speed,
+        "Fastest possible wheel speed (m/s). Faster encoder intervals (corrupt counts) keep the previous speeds, "
+        "faster odometry steps (CARMEN, rawlog) count as no motion; both are warned about, and more than 5 % of "
+        "impossible encoder intervals is an error.");
 
   t.describe_section("motion_noise", "Odometry noise of the particle filter's prediction.");
   t.add("motion_noise", "xy_per_m", &motion_noise.xy_per_m, "Position noise (m) per metre travelled.");

@@ -13,6 +13,7 @@
 #include "slam/io/ece276a.hpp"
 #include "slam/io/rawlog.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/log_checks.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/rbpf/map_update.hpp"
@@ -73,7 +74,20 @@ std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool pref
                            " odometry increments moved forward while the velocity was negative; reversed them");
   std::vector<odometry::TimedPose> out;
   out.reserve(log.scans.size());
-  const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
+  // Reports are placed at the scans by stamp: with most scan stamps repeating
+  // (some Radish logs have one stamp for all), only the pose stored with
+  // each scan can place it.
+  std::size_t repeats = 0;
+  for (std::size_t i = 1; i < log.scans.size(); ++i) repeats += log.scans[i]->timestamp == log.scans[i - 1]->timestamp;
+  const bool stamps_place_scans = repeats * 2 < log.scans.size();
+  bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
+  if (use_reports && !stamps_place_scans && !log.scan_odometry.empty()) {
+    use_reports = false;
+    log.warnings.push_back(std::filesystem::path(log.source).filename().string() + ": " + std::to_string(repeats) +
+                           " of " + std::to_string(log.scans.size()) +
+                           " scan stamps repeat the previous one, so the odometry reports cannot be placed at the "
+                           "scans; used the pose stored with each scan instead");
+  }
   if (!use_reports && log.scan_odometry.empty())
     io::fail(log.source, "no odometry: the log has neither odometry reports nor poses with its scans");
   for (std::size_t i = 0; i < log.scans.size(); ++i) {
@@ -118,6 +132,7 @@ void Pipeline::run() {
   auto t0 = Clock::now();
   io::SensorLog log = load_log(c);
   clip(log, c.input.max_seconds);
+  io::check_log(log);
   stages.field("load_s", seconds_since(t0));
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
@@ -129,7 +144,11 @@ void Pipeline::run() {
   if (c.input.format == "ece276a") {
     odometry::OdometryOptions oo = c.odometry;
     oo.use_imu = c.input.use_imu && !log.imu.empty();
-    const auto steps = odometry::motion_steps(log, oo, &imu_fallback);
+    odometry::MotionStats motion;
+    const auto steps = odometry::motion_steps(log, oo, &motion);
+    odometry::check_motion(motion, steps.size(), oo, log.files.encoders.empty() ? log.source : log.files.encoders,
+                           log.warnings);
+    imu_fallback = motion.imu_fallback_steps;
     const auto odom = odometry::dead_reckoning(steps);
     if (odom.empty()) io::fail(log.source, "no encoder samples to process");
     path_length = odometry::path_length(steps);
@@ -141,6 +160,12 @@ void Pipeline::run() {
   } else {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
     dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
+    double fastest = 0;
+    if (const std::size_t jumps = odometry::limit_speed(dead_reckoning, c.odometry.max_speed, &fastest))
+      log.warnings.push_back(fs::path(log.source).filename().string() + ": " + std::to_string(jumps) + " of " +
+                             std::to_string(dead_reckoning.size() - 1) +
+                             " odometry steps between scans move faster than [odometry] max_speed (up to " +
+                             std::to_string(std::lround(fastest)) + " m/s); they were taken as no motion");
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }

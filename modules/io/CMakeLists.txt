@@ -7,6 +7,7 @@ add_library(slam_io
   src/npy.cpp
   src/npz.cpp
   src/sensor_log.cpp
+  src/log_checks.cpp
   src/ece276a.cpp
   src/images.cpp
   src/tum.cpp

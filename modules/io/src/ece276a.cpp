@@ -179,9 +179,16 @@ SensorLog load_ece276a(const Ece276aOptions& o) {
   auto file = [&](const std::string& stem) { return (fs::path(o.folder) / (stem + N + ".npz")).string(); };
   SensorLog log;
   log.source = o.folder;
-  load_encoders(file("Encoders"), log);
-  if (o.imu) load_imu(file("Imu"), log);
-  if (o.lidar) load_hokuyo(file("Hokuyo"), o, log);
+  log.files.encoders = file("Encoders");
+  load_encoders(log.files.encoders, log);
+  if (o.imu) {
+    log.files.imu = file("Imu");
+    load_imu(log.files.imu, log);
+  }
+  if (o.lidar) {
+    log.files.scans = file("Hokuyo");
+    load_hokuyo(log.files.scans, o, log);
+  }
   if (o.camera) load_kinect(file("Kinect"), o, log);
   return log;
 }

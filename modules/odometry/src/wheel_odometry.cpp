@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
+#include "slam/io/error.hpp"
 #include "slam/odometry/motion_model.hpp"
 
 namespace slam::odometry {
@@ -66,12 +69,35 @@ double integral(const std::vector<double>& t, const std::vector<double>& w, doub
 
 }  // namespace
 
-std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOptions& o,
-                                     std::size_t* imu_fallback_steps) {
+namespace {
+
+double median_interval(const std::vector<double>& t) {
+  std::vector<double> dts;
+  dts.reserve(t.size());
+  for (std::size_t i = 1; i < t.size(); ++i) dts.push_back(std::abs(t[i] - t[i - 1]));
+  if (dts.empty()) return 0;
+  std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
+  return dts[dts.size() / 2];
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOptions& o, MotionStats* stats) {
   const auto& enc = log.encoders;
   std::vector<MotionStep> steps;
-  if (enc.empty()) return steps;
+  MotionStats st;
+  if (enc.empty()) {
+    if (stats) *stats = st;
+    return steps;
+  }
   if (!(o.track_width > 0)) throw std::invalid_argument("odometry: track_width must be positive");
+  if (!(o.max_speed > 0)) throw std::invalid_argument("odometry: max_speed must be positive");
   std::vector<double> it, iw;
   if (o.use_imu) {
     for (const auto& m : log.imu) {
@@ -80,18 +106,36 @@ std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOpt
     }
     iw = lowpass(it, iw, o.imu_cutoff_hz);
   }
-  std::size_t fallback = 0;
+  std::vector<double> et;
+  et.reserve(enc.size());
+  for (const auto& e : enc) et.push_back(e.t);
+  const double median_dt = median_interval(et);
   steps.reserve(enc.size());
   const double nominal_dt = enc.size() > 1 ? enc[1].t - enc[0].t : 0.025;
+  double right_speed = 0, left_speed = 0;  // of the last possible interval, m/s
   for (std::size_t i = 0; i < enc.size(); ++i) {
     MotionStep s;
     s.t = enc[i].t;
     s.dt = i == 0 ? nominal_dt : enc[i].t - enc[i - 1].t;
-    const double right = 0.5 * (enc[i].fr + enc[i].rr) * o.meters_per_tick;
-    const double left = 0.5 * (enc[i].fl + enc[i].rl) * o.meters_per_tick;
+    double right = 0.5 * (double(enc[i].fr) + enc[i].rr) * o.meters_per_tick;
+    double left = 0.5 * (double(enc[i].fl) + enc[i].rl) * o.meters_per_tick;
     if (s.dt <= 0) {
       // Two samples with one stamp: keep the travel, as a zero-length step cannot.
       s.dt = 1e-6;
+    }
+    // Bunched stamps make real ticks look fast: judge them over the median interval.
+    const double judge_dt = std::max(s.dt, median_dt);
+    const double fastest = std::max({std::abs(double(enc[i].fr)), std::abs(double(enc[i].fl)),
+                                     std::abs(double(enc[i].rr)), std::abs(double(enc[i].rl))}) *
+                           o.meters_per_tick / judge_dt;
+    if (fastest > o.max_speed) {
+      if (st.clipped_steps++ == 0) st.first_clipped_t = s.t;
+      st.max_clipped_speed = std::max(st.max_clipped_speed, fastest);
+      right = right_speed * s.dt;
+      left = left_speed * s.dt;
+    } else {
+      right_speed = right / s.dt;
+      left_speed = left / s.dt;
     }
     s.v = 0.5 * (right + left) / s.dt;
     const double a = s.t - s.dt;
@@ -100,12 +144,52 @@ std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOpt
       s.yaw_from_imu = true;
     } else {
       s.w = (right - left) / o.track_width / s.dt;
-      fallback += o.use_imu ? 1 : 0;
+      st.imu_fallback_steps += o.use_imu ? 1 : 0;
     }
     steps.push_back(s);
   }
-  if (imu_fallback_steps) *imu_fallback_steps = fallback;
+  if (stats) *stats = st;
   return steps;
+}
+
+void check_motion(const MotionStats& st, std::size_t intervals, const OdometryOptions& o, const std::string& source,
+                  std::vector<std::string>& warnings) {
+  if (st.clipped_steps == 0) return;
+  const std::string what = std::to_string(st.clipped_steps) + " of " + std::to_string(intervals) +
+                           " encoder intervals imply a wheel speed above [odometry] max_speed = " + fmt(o.max_speed) +
+                           " m/s (up to " + fmt(st.max_clipped_speed) + " m/s, first at t = " +
+                           std::to_string(st.first_clipped_t) + " s)";
+  if (st.clipped_steps * 20 > intervals)
+    io::fail(source, what + ": the counts are corrupt or [odometry] meters_per_tick = " + fmt(o.meters_per_tick) +
+                         " is wrong");
+  warnings.push_back(std::filesystem::path(source).filename().string() + ": " + what +
+                     "; they took the previous interval's wheel speeds");
+}
+
+std::size_t limit_speed(std::vector<TimedPose>& tr, double max_speed, double* max_seen) {
+  std::vector<double> t;
+  t.reserve(tr.size());
+  for (const auto& p : tr) t.push_back(p.t);
+  const double median_dt = median_interval(t);
+  std::size_t replaced = 0;
+  double fastest = 0;
+  mrpt::poses::CPose2D prev_in = tr.empty() ? mrpt::poses::CPose2D() : tr.front().pose;
+  for (std::size_t i = 1; i < tr.size(); ++i) {
+    const mrpt::poses::CPose2D step = tr[i].pose - prev_in;
+    prev_in = tr[i].pose;
+    // Without advancing stamps time cannot judge a step: leave it.
+    const double dt = std::max(std::abs(tr[i].t - tr[i - 1].t), median_dt);
+    const double speed = dt > 0 ? std::hypot(step.x(), step.y()) / dt : 0.0;
+    if (speed > max_speed) {
+      ++replaced;
+      fastest = std::max(fastest, speed);
+      tr[i].pose = tr[i - 1].pose;
+    } else {
+      tr[i].pose = tr[i - 1].pose + step;
+    }
+  }
+  if (max_seen) *max_seen = fastest;
+  return replaced;
 }
 
 std::vector<TimedPose> dead_reckoning(const std::vector<MotionStep>& steps, const mrpt::poses::CPose2D& start) {

@@ -55,9 +55,10 @@ TEST(WheelOdometry, LowpassKeepsConstantsAndDampsNoise) {
 TEST(WheelOdometry, CircleFromEncodersAndImuWithImuGaps) {
   const double v = 0.5, w = 0.4;
   const auto log = synthetic_log(v, w, 10.0, 0.3, 2.0);
-  std::size_t fallback = 0;
+  odometry::MotionStats stats;
   odometry::OdometryOptions o;
-  const auto steps = odometry::motion_steps(log, o, &fallback);
+  const auto steps = odometry::motion_steps(log, o, &stats);
+  const std::size_t fallback = stats.imu_fallback_steps;
   ASSERT_EQ(steps.size(), log.encoders.size());
   EXPECT_GT(fallback, 80u);  // ~0.3 s at the start and ~2 s at the end
   EXPECT_LT(fallback, 100u);

@@ -32,6 +32,10 @@ struct RgbdFrame {
 /// order; see the loaders). Absent sensors leave their vector empty.
 struct SensorLog {
   std::string source;  ///< path the log came from, for messages
+  /// The file each sensor came from, for messages; empty = `source`.
+  struct Files {
+    std::string encoders, imu, scans, odometry;
+  } files;
   std::vector<EncoderSample> encoders;
   std::vector<mrpt::obs::CObservationIMU::Ptr> imu;
   std::vector<mrpt::obs::CObservation2DRangeScan::Ptr> scans;

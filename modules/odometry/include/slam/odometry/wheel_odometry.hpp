@@ -13,6 +13,18 @@ struct OdometryOptions {
   double track_width = 0.476;       ///< m; yaw rate from the wheels where the IMU has no data
   bool use_imu = true;              ///< yaw rate from the IMU z axis (else from the wheels)
   double imu_cutoff_hz = 10.0;      ///< low-pass cut-off for the gyro; <= 0 disables
+  /// m/s; no wheel of the robots we serve turns faster. An encoder interval
+  /// whose ticks imply more (a corrupt sample: a million ticks in 25 ms)
+  /// takes the previous interval's wheel speeds instead, and is counted.
+  double max_speed = 10.0;
+};
+
+/// What motion_steps had to make up for.
+struct MotionStats {
+  std::size_t imu_fallback_steps = 0;  ///< intervals whose yaw rate came from the wheels (no IMU cover)
+  std::size_t clipped_steps = 0;       ///< intervals faster than max_speed, held at the previous speeds
+  double max_clipped_speed = 0;        ///< m/s, the fastest of those
+  double first_clipped_t = 0;          ///< s, stamp of the first of those
 };
 
 /// Motion over one encoder interval (t - dt, t].
@@ -36,9 +48,27 @@ std::vector<double> lowpass(const std::vector<double>& t, const std::vector<doub
 /// yaw rate from the low-passed IMU z gyro, averaged over each encoder
 /// interval. Intervals not fully covered by IMU samples (the real IMU starts
 /// ~0.3 s late and ends ~2 s early) take the wheels' yaw rate
-/// (right - left)/track_width instead; `imu_fallback_steps` counts them.
+/// (right - left)/track_width instead. A wheel speed above max_speed
+/// (ticks over the interval, or over the median interval when stamps bunch)
+/// is physically impossible: that interval keeps the previous interval's
+/// wheel speeds. `stats` (optional) counts both.
 std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOptions& o,
-                                     std::size_t* imu_fallback_steps = nullptr);
+                                     MotionStats* stats = nullptr);
+
+/// Turns motion_steps' repairs into a warning with counts in `warnings`, or,
+/// when more than 5 % of the intervals were impossible (wrong
+/// meters_per_tick, or a corrupt file), an InputError naming `source`.
+void check_motion(const MotionStats& stats, std::size_t intervals, const OdometryOptions& o,
+                  const std::string& source, std::vector<std::string>& warnings);
+
+/// Replaces each step of `trajectory` (odometry poses in time or file order)
+/// that moves faster than `max_speed` m/s, over its interval or the median
+/// one, by no motion, and re-integrates the poses after it: an odometry
+/// counter reset or a corrupt pose must not throw the robot kilometres.
+/// Steps between equal stamps, when the median interval is zero too, cannot
+/// be judged and are kept.
+/// Returns how many steps it replaced; `max_seen` gets the fastest of them.
+std::size_t limit_speed(std::vector<TimedPose>& trajectory, double max_speed, double* max_seen = nullptr);
 
 /// Dead reckoning with the discrete model, one pose per encoder stamp
 /// (the first is `start` at the first stamp).
