@@ -27,7 +27,13 @@ void usage(std::ostream& out) {
          "  --help-ini          every key as a commented ini file (config/reference.ini)\n";
 }
 
-void on_sigint(int) { slam::app::g_stop_requested = true; }
+// SIGINT (Ctrl-C) and SIGTERM (timeout, schedulers, docker stop) alike stop
+// the run at the next scan; it still writes everything for the part processed.
+volatile std::sig_atomic_t g_signal = 0;
+void on_stop_signal(int sig) {
+  g_signal = sig;
+  slam::app::g_stop_requested = true;
+}
 
 int run(int argc, char** argv) {
   std::string ini_path, out_dir;
@@ -88,11 +94,11 @@ int run(int argc, char** argv) {
   if (!out_dir.empty()) config.output.dir = out_dir;
   config.quiet = quiet;
 
-  std::signal(SIGINT, on_sigint);
   slam::app::Pipeline(config).run();
   if (slam::app::g_stop_requested) {
-    std::cerr << "interrupted: outputs cover the part processed\n";
-    return 130;
+    std::cerr << "interrupted (" << (g_signal == SIGTERM ? "SIGTERM" : "SIGINT")
+              << "): outputs cover the part processed\n";
+    return 128 + (g_signal ? g_signal : SIGINT);
   }
   return 0;
 }
@@ -100,8 +106,21 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // reads and writes in progress complete
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   try {
     return run(argc, argv);
+  } catch (const slam::app::Interrupted& e) {
+    std::cerr << "slam_app: " << e.what() << " (" << (g_signal == SIGTERM ? "SIGTERM" : "SIGINT")
+              << "): nothing written\n";
+    return 128 + (g_signal ? g_signal : SIGINT);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "slam_app: error: out of memory (lower [slam] particles or raise [slam] resolution)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "slam_app: error: " << e.what() << "\n";
     return 1;

@@ -129,10 +129,23 @@ void Pipeline::run() {
   Json stages;
   stages.begin_object();
 
+  // Temporaries of a run killed between a write and its rename (SIGKILL).
+  std::size_t stale = 0;
+  for (const std::string& d : {c.output.dir, c.output.dir + "/snapshots"}) stale += io::remove_stale_temp_files(d);
+
   auto t0 = Clock::now();
-  io::SensorLog log = load_log(c);
+  io::SensorLog log;
+  try {
+    log = load_log(c);
+  } catch (const std::bad_alloc&) {
+    io::fail(c.input.path, "out of memory while loading (a corrupt file declaring more data than it holds?)");
+  }
+  if (g_stop_requested) throw Interrupted("interrupted while loading the data");
   clip(log, c.input.max_seconds);
   io::check_log(log);
+  if (stale > 0)
+    log.warnings.push_back(c.output.dir + ": removed " + std::to_string(stale) +
+                           " temporary files that a killed run left behind");
   stages.field("load_s", seconds_since(t0));
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
@@ -178,6 +191,8 @@ void Pipeline::run() {
   if (run_slam) {
     slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
     estimate = slam.trajectory;
+    // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
+    if (g_stop_requested && dead_reckoning.size() > estimate.size()) dead_reckoning.resize(estimate.size());
     stages.field("slam_s", slam.seconds);
   }
   RefineStageResult refined;

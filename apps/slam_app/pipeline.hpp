@@ -1,13 +1,21 @@
 #pragma once
 #include <atomic>
+#include <stdexcept>
 
 #include "app_config.hpp"
 
 namespace slam::app {
 
-/// Set by SIGINT: the pipeline stops at the next scan and still writes
-/// everything for the part processed.
+/// Set by SIGINT or SIGTERM: the pipeline stops at the next scan and still
+/// writes everything for the part processed.
 extern std::atomic<bool> g_stop_requested;
+
+/// Thrown when a stop request leaves nothing to write (it came while the
+/// data was loading): the run ends without outputs, and no input is blamed.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Loads the data, runs odometry (and SLAM), writes every output. The app's
 /// only job is to build the config and call run(). Throws on bad input.

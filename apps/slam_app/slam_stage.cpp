@@ -184,6 +184,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   }
   progress.finish();
   result.trajectory = slam.best_trajectory();
+  if (result.trajectory.empty() && g_stop_requested) throw Interrupted("interrupted before the first scan");
   if (result.trajectory.empty()) io::fail(log.source, "no scans were processed by the SLAM stage");
 
   // Outputs.

@@ -11,9 +11,16 @@ namespace slam::io {
 namespace fs = std::filesystem;
 namespace {
 
+// UNIX seconds for the next thousand years; larger stamps are in other units
+// (and overflow MRPT's 100 ns clock).
+constexpr double kMaxAbsStamp = 1e11;
+
 void check_stamps(const std::vector<double>& t, const std::string& file, const std::string& key) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i])) fail(file, "key '" + key + "': non-finite time stamp at index " + std::to_string(i));
+    if (std::abs(t[i]) > kMaxAbsStamp)
+      fail(file, "key '" + key + "': time stamp " + std::to_string(t[i]) + " at index " + std::to_string(i) +
+                     " is out of range (not seconds since 1970?)");
     if (i > 0 && t[i] < t[i - 1])
       fail(file, "key '" + key + "': time stamps run backwards at index " + std::to_string(i) + " (" +
                      std::to_string(t[i - 1]) + " -> " + std::to_string(t[i]) + ")");
@@ -134,6 +141,14 @@ void load_hokuyo(const std::string& path, const Ece276aOptions& o, SensorLog& lo
   }
 }
 
+void check_image(const std::string& image, const std::string& kind, const std::string& listed_in) {
+  std::error_code ec;
+  const auto status = fs::status(image, ec);
+  if (!fs::exists(status)) fail(image, "missing " + kind + " image listed in " + listed_in);
+  if (fs::is_directory(status)) fail(image, "is a directory, not the " + kind + " image listed in " + listed_in);
+  if (!fs::is_regular_file(status)) fail(image, "is not a regular file, not the " + kind + " image listed in " + listed_in);
+}
+
 void load_kinect(const std::string& path, const Ece276aOptions& o, SensorLog& log) {
   const NpzFile f = NpzFile::read(path);
   const auto td = stamps(f, "disparity_time_stamps");
@@ -149,7 +164,7 @@ void load_kinect(const std::string& path, const Ece276aOptions& o, SensorLog& lo
     RgbdFrame fr;
     fr.t = td[i];
     fr.disparity_path = image("Disparity", i);
-    if (!fs::exists(fr.disparity_path)) fail(fr.disparity_path, "missing disparity image listed in " + path);
+    check_image(fr.disparity_path, "disparity", path);
     // Nearest RGB stamp; the stamps are sorted, so a binary search finds it.
     const auto it = std::lower_bound(tr.begin(), tr.end(), fr.t);
     std::size_t best = tr.size();
@@ -165,7 +180,7 @@ void load_kinect(const std::string& path, const Ece276aOptions& o, SensorLog& lo
     if (best < tr.size()) {
       fr.rgb_t = tr[best];
       fr.rgb_path = image("RGB", best);
-      if (!fs::exists(fr.rgb_path)) fail(fr.rgb_path, "missing RGB image listed in " + path);
+      check_image(fr.rgb_path, "RGB", path);
     }
     log.rgbd.push_back(std::move(fr));
   }
