@@ -10,3 +10,16 @@ add_dependencies(slam_app_cli_test slam_app)
 
 slam_test(carmen_accuracy_test SOURCES carmen_accuracy_test.cpp LIBS slam::eval)
 add_dependencies(carmen_accuracy_test slam_app)
+
+# The fault suite (tests/fault): hostile inputs and faults against slam_app in
+# child processes, with inputs made from the simulator's data.
+slam_test(fault_suite_test
+  SOURCES fault/fault_suite_test.cpp fault/child_process.cpp fault/fault_inputs.cpp
+  LIBS slam::io slam::odometry PkgConfig::LIBZIP ZLIB::ZLIB)
+if(TARGET fault_suite_test)
+  target_compile_definitions(fault_suite_test PRIVATE
+    SLAM_APP_EXE="$<TARGET_FILE:slam_app>"
+    SLAM_SIM_EXE="$<TARGET_FILE:slam_sim>"
+    FAULT_WORLD_INI="${CMAKE_CURRENT_SOURCE_DIR}/fault/fault_world.ini")
+  add_dependencies(fault_suite_test slam_app slam_sim)
+endif()
