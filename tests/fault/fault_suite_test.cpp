@@ -244,6 +244,27 @@ TEST_F(Fault, RawlogCountDeclaringGigabytesIsRefused) {
   expect_input_error(r, log, "corrupt rawlog at object #18: it declares more data than", out_);
 }
 
+// The beam count of one scan says 2^31 - 1. MRPT allocates its aligned float
+// vector first and, when that fails, writes through a null pointer: the
+// trial decode in a child process turns the crash into an error.
+TEST_F(Fault, RawlogBeamCountDeclaringGigabytesIsRefused) {
+  const std::string log = root_ + "/run.rawlog";
+  slam::fault::write_rawlog_of(data_, log);
+  std::string bytes = slam::fault::read_bytes(log).substr(0, 2'000'000);
+  const std::string tag = std::string(1, char(0x80 | 34)) + "mrpt::obs::CObservation2DRangeScan";
+  const std::size_t at = bytes.find(tag);
+  ASSERT_NE(at, std::string::npos);
+  const std::string beams("\x39\x04\x00\x00", 4);  // 1081, the simulated Hokuyo's
+  const std::size_t n_at = bytes.find(beams, at + tag.size());
+  ASSERT_LT(n_at, at + tag.size() + 200);
+  const std::uint32_t huge = 0x7fffffff;
+  std::memcpy(&bytes[n_at], &huge, 4);
+  slam::fault::write_bytes(log, bytes);
+  const auto r = run_app({"--ini", std::string(SLAM_SOURCE_DIR) + "/config/rawlog.ini", "--set", "input.path=" + log,
+                          "--out", out_});
+  expect_input_error(r, log, "corrupt rawlog at object #1: ", out_);
+}
+
 // /dev/zero as a CARMEN log died with a bare std::bad_alloc.
 TEST_F(Fault, DevZeroAsCarmenLogIsRefused) {
   const auto r = run_app({"--ini", std::string(SLAM_SOURCE_DIR) + "/config/carmen.ini", "--set", "input.path=/dev/zero",

@@ -11,13 +11,18 @@ endif()
 
 find_package(mrpt-obs REQUIRED)
 find_package(mrpt-poses REQUIRED)
+find_package(mrpt-io REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(ZLIB REQUIRED)
 
 set(IO ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/io)
+set(TEXTURE ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/texture)
 add_compile_options(-Wall -Wextra)
 set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(IO_LIBS mrpt::obs mrpt::poses mrpt::io PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc)
 
 # The parsers under test, compiled from the io sources with coverage
 # instrumentation (fuzzer-no-link) so libFuzzer sees their branches.
@@ -28,19 +33,55 @@ add_library(fuzz_io STATIC
   ${IO}/src/npz.cpp
   ${IO}/src/sensor_log.cpp
   ${IO}/src/carmen.cpp
+  ${IO}/src/images.cpp
+  ${TEXTURE}/src/fast_png.cpp
 )
-target_include_directories(fuzz_io PUBLIC ${IO}/include)
-target_link_libraries(fuzz_io PUBLIC mrpt::obs mrpt::poses PkgConfig::LIBZIP ZLIB::ZLIB)
+target_include_directories(fuzz_io PUBLIC ${IO}/include ${TEXTURE}/include)
+target_link_libraries(fuzz_io PUBLIC ${IO_LIBS} PkgConfig::LIBDEFLATE)
 target_compile_options(fuzz_io PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io PUBLIC ${SANITIZE})
 
-foreach(target npy npz carmen)
+foreach(target npy npz carmen png)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_io)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
-# Writes the seed corpora (small valid inputs) with the io writers.
+# The rawlog reader without AddressSanitizer: MRPT's deserialisers size
+# containers from the data, and load_rawlog bounds that with an address-space
+# cap, which ASan (it reserves terabytes, and its operator new aborts on
+# failure instead of throwing) cannot honour. UBSan and libFuzzer's RSS limit stay.
+set(SANITIZE_UB -fsanitize=undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+add_library(fuzz_io_rawlog STATIC
+  ${IO}/src/error.cpp
+  ${IO}/src/atomic_file.cpp
+  ${IO}/src/sensor_log.cpp
+  ${IO}/src/address_space_cap.cpp
+  ${IO}/src/rawlog.cpp
+)
+target_include_directories(fuzz_io_rawlog PUBLIC ${IO}/include)
+target_link_libraries(fuzz_io_rawlog PUBLIC ${IO_LIBS})
+target_compile_options(fuzz_io_rawlog PUBLIC ${SANITIZE_UB} PRIVATE -fsanitize=fuzzer-no-link)
+target_link_options(fuzz_io_rawlog PUBLIC ${SANITIZE_UB})
+add_executable(fuzz_rawlog fuzz_rawlog.cpp)
+target_link_libraries(fuzz_rawlog PRIVATE fuzz_io_rawlog)
+target_compile_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
+
+# Writes the seed corpora (small valid inputs) with the io writers; not
+# instrumented.
+add_library(seeds_io STATIC
+  ${IO}/src/error.cpp
+  ${IO}/src/atomic_file.cpp
+  ${IO}/src/npy.cpp
+  ${IO}/src/npz.cpp
+  ${IO}/src/sensor_log.cpp
+  ${IO}/src/address_space_cap.cpp
+  ${IO}/src/rawlog.cpp
+  ${IO}/src/images.cpp
+)
+target_include_directories(seeds_io PUBLIC ${IO}/include)
+target_link_libraries(seeds_io PUBLIC ${IO_LIBS})
 add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE fuzz_io)
+target_link_libraries(make_seeds PRIVATE seeds_io)

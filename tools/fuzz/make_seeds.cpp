@@ -1,5 +1,6 @@
 // Writes small valid inputs for the fuzz targets, and libFuzzer dictionaries:
-//   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf DIR/*.dict
+//   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf
+//                     DIR/png/*.png DIR/rawlog/*.rawlog DIR/*.dict
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -8,8 +9,13 @@
 #include <string>
 #include <vector>
 
+#include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include "slam/io/images.hpp"
 #include "slam/io/npy.hpp"
 #include "slam/io/npz.hpp"
+#include "slam/io/rawlog.hpp"
 
 namespace fs = std::filesystem;
 using slam::io::NpyArray;
@@ -45,7 +51,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path dir = argv[1];
-  for (const char* sub : {"npy", "npz", "carmen"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"npy", "npz", "carmen", "png", "rawlog"}) fs::create_directories(dir / sub);
 
   const std::map<std::string, NpyArray> arrays = {
       {"f64", NpyArray::from_double({1.5, -2.0, 3.25}, {3})},
@@ -103,6 +109,56 @@ int main(int argc, char** argv) {
         "\"FLASER \"\n\"RLASER \"\n\"ROBOTLASER1 \"\n\"ROBOTLASER2 \"\n\"ODOM \"\n\"PARAM \"\n\"NEFF \"\n"
         "\"robot_front_laser_max\"\n\"robot_rear_laser_max\"\n\"robot_frontlaser_offset\"\n\"# scan params\"\n"
         "\"range_max=\"\n\"static tf\"\n\"'laser',\"\n\"nan\"\n\"inf\"\n\"-1e308\"\n\"\\x0a\"\n\" 0 \"\n\" 180 \"\n");
+  // PNG frames as the RGB-D readers meet them: 16-bit grey disparity, 8-bit
+  // colour, colour with alpha (the fast path declines it), small sizes.
+  slam::io::DepthImage16 depth;
+  depth.width = 7;
+  depth.height = 5;
+  for (int i = 0; i < 35; ++i) depth.pixels.push_back(static_cast<std::uint16_t>(i * 1000 + (i % 3)));
+  slam::io::write_depth_png((dir / "png" / "depth.png").string(), depth);
+  slam::io::ColorImage color;
+  color.width = 6;
+  color.height = 4;
+  for (int i = 0; i < 72; ++i) color.rgb.push_back(static_cast<std::uint8_t>(i * 37));
+  slam::io::write_color_png((dir / "png" / "color.png").string(), color);
+  const std::vector<std::uint8_t> alpha(24, 128);
+  slam::io::write_color_png((dir / "png" / "color_alpha.png").string(), color, &alpha);
+
+  // Rawlogs: both forms, plain and gzip.
+  slam::io::SensorLog log;
+  std::vector<mrpt::poses::CPose2D> poses;
+  for (int i = 0; i < 3; ++i) {
+    auto scan = mrpt::obs::CObservation2DRangeScan::Create();
+    scan->sensorLabel = "LASER";
+    scan->timestamp = slam::io::from_seconds(100.0 + 0.1 * i);
+    scan->aperture = 3.0f;
+    scan->resizeScan(5);
+    for (int k = 0; k < 5; ++k) {
+      scan->setScanRange(k, 1.0f + 0.5f * k);
+      scan->setScanRangeValidity(k, k != 2);
+    }
+    log.scans.push_back(scan);
+    poses.emplace_back(0.1 * i, 0.0, 0.05 * i);
+  }
+  slam::io::RawlogWriteOptions plain;
+  plain.gzip_level = 0;
+  slam::io::write_rawlog(log, (dir / "rawlog" / "action_observation.rawlog").string(), poses, plain);
+  slam::io::write_rawlog(log, (dir / "rawlog" / "action_observation_gz.rawlog").string(), poses);
+  {
+    mrpt::io::CFileOutputStream out((dir / "rawlog" / "observations.rawlog").string());
+    auto archive = mrpt::serialization::archiveFrom(out);
+    auto odo = mrpt::obs::CObservationOdometry::Create();
+    odo->timestamp = slam::io::from_seconds(100.0);
+    odo->odometry = mrpt::poses::CPose2D(1, 2, 0.5);
+    archive << *odo << *log.scans[0];
+    auto imu = mrpt::obs::CObservationIMU::Create();
+    imu->timestamp = slam::io::from_seconds(100.05);
+    archive << *imu << *log.scans[1];
+  }
+  write(dir / "rawlog.dict",
+        "\"mrpt::obs::CActionCollection\"\n\"mrpt::obs::CSensoryFrame\"\n\"mrpt::obs::CActionRobotMovement2D\"\n"
+        "\"mrpt::obs::CObservation2DRangeScan\"\n\"mrpt::obs::CObservationOdometry\"\n\"mrpt::obs::CObservationIMU\"\n"
+        "\"mrpt::poses::CPose2D\"\n\"\\x88\"\n\"\\xff\\xff\\xff\\x7f\"\n");
   std::printf("make_seeds: wrote seeds under %s\n", dir.string().c_str());
   return 0;
 }

@@ -1,5 +1,8 @@
 #include "slam/io/images.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -24,12 +27,37 @@ void write_mat(const std::string& path, const cv::Mat& m) {
   write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+// OpenCV sizes its buffer from the PNG header before it reads any data, so
+// a corrupt header can ask for gigabytes. Deflate expands at most 1032:1:
+// a header declaring more pixels than the file can hold is refused first.
+void check_png_header(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;
+  unsigned char h[26] = {};
+  const bool whole = std::fread(h, 1, sizeof h, f) == sizeof h;
+  std::fseek(f, 0, SEEK_END);
+  const long file_size = std::ftell(f);
+  std::fclose(f);
+  static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  if (!whole || std::memcmp(h, sig, 8) != 0 || std::memcmp(h + 12, "IHDR", 4) != 0) return;
+  auto be32 = [&](int at) {
+    return (std::uint64_t{h[at]} << 24) | (std::uint64_t{h[at + 1]} << 16) | (std::uint64_t{h[at + 2]} << 8) | h[at + 3];
+  };
+  const std::uint64_t w = be32(16), rows = be32(20), depth = h[24], color = h[25];
+  const std::uint64_t channels = color == 0 ? 1 : color == 2 ? 3 : color == 3 ? 1 : color == 4 ? 2 : 4;
+  const std::uint64_t decoded = rows * (1 + (w * channels * depth + 7) / 8);
+  if (decoded > 1032 * static_cast<std::uint64_t>(std::max(file_size, 0L)) + 4096)
+    fail(path, "corrupt PNG: its header declares " + std::to_string(w) + " x " + std::to_string(rows) +
+                   " pixels, more than its " + std::to_string(file_size) + " bytes can hold");
+}
+
 cv::Mat read_mat(const std::string& path, int flags) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) fail(path, "image not found");
   if (std::filesystem::is_directory(status)) fail(path, "is a directory, not an image");
   if (!std::filesystem::is_regular_file(status)) fail(path, "is not a regular file, not an image");
+  check_png_header(path);
   cv::Mat m;
   try {
     m = cv::imread(path, flags);

@@ -62,7 +62,8 @@ NpzFile NpzFile::read(const std::string& path) {
     std::vector<std::uint8_t> buf;
     bool bad = false;
     for (;;) {
-      const std::size_t chunk = 1 << 20, used = buf.size();
+      const std::size_t chunk = static_cast<std::size_t>(std::min<std::uint64_t>(1 << 20, st.size + 1));
+      const std::size_t used = buf.size();
       buf.resize(used + chunk);
       const zip_int64_t got = zip_fread(f, buf.data() + used, chunk);
       if (got < 0) {

@@ -6,7 +6,13 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <zlib.h>
+
+#include <csignal>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -193,22 +199,29 @@ class Reader {
 
 }  // namespace
 
-SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail(path, "file not found");
-  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a rawlog");
-  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "is not a regular file, not a rawlog");
-  const std::uint64_t content_bytes = check_gzip_complete(path);
+namespace {
+
+// Where a decode got to, in memory shared with a trial decode's child process.
+struct Progress {
+  std::uint64_t object = 0;
+  char error[1024] = {};
+};
+
+// Reads every object of the rawlog into `reader`, under an address-space
+// cap; `progress` (optional) follows the object index. Throws InputError.
+void read_objects(const std::string& path, std::uint64_t content_bytes, Reader& reader, Progress* progress) {
   mrpt::io::CFileGZInputStream in;
   if (!in.open(path)) fail(path, "cannot open the rawlog");
   auto archive = mrpt::serialization::archiveFrom(in);
-  Reader reader(path, options);
   // MRPT's deserialisers resize containers to counts read from the file, so
   // one corrupt byte can ask for gigabytes: cap what decoding may allocate.
   const AddressSpaceCap cap(decoding_budget(content_bytes));
-  std::size_t index = 0;
+  const std::string too_much =
+      ": it declares more data than " +
+      (cap.budget() ? "the " + std::to_string(cap.budget() >> 20) + " MiB allowed for decoding" : std::string("memory holds"));
   // One object at a time, so large files stream.
-  for (;; ++index) {
+  for (std::size_t index = 0;; ++index) {
+    if (progress) progress->object = index;
     mrpt::serialization::CSerializable::Ptr obj;
     // MRPT signals the end by CExceptionEOF: a clean end if no byte of the
     // next object was read, else the file stops inside an object.
@@ -219,16 +232,64 @@ SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
       if (in.getPosition() == start && in.checkEOF()) break;
       fail(path, "truncated rawlog: object #" + std::to_string(index) + " ends early");
     } catch (const std::bad_alloc&) {
-      fail(path, "corrupt rawlog at object #" + std::to_string(index) + ": it declares more data than " +
-                     (cap.budget() ? "the " + std::to_string(cap.budget() >> 20) + " MiB allowed for decoding"
-                                   : std::string("memory holds")));
+      fail(path, "corrupt rawlog at object #" + std::to_string(index) + too_much);
     } catch (const std::exception& e) {
       if (std::string(e.what()).find("bad_alloc") != std::string::npos)
-        fail(path, "corrupt rawlog at object #" + std::to_string(index) + ": it declares more data than memory holds");
+        fail(path, "corrupt rawlog at object #" + std::to_string(index) + too_much);
       fail(path, "corrupt or truncated rawlog at object #" + std::to_string(index) + " (" + mrpt_message(e) + ")");
     }
     reader.object(obj);
   }
+}
+
+// Decodes the file once in a child process first. MRPT's deserialisers trust
+// the counts in the file, and where an allocation sized from a corrupt count
+// fails, some of them (aligned float vectors) dereference the null pointer
+// instead of throwing. A crash in the child, or its error, becomes an
+// InputError naming the object; only a file that decoded cleanly is decoded
+// again, in this process. Without fork(), the check is skipped.
+void trial_decode(const std::string& path, std::uint64_t content_bytes, const RawlogOptions& options) {
+  void* shared = ::mmap(nullptr, sizeof(Progress), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) return;
+  auto* progress = new (shared) Progress();
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // The child: a crash is an answer here, so let it end the child quietly.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
+    int code = 0;
+    try {
+      Reader reader(path, options);
+      read_objects(path, content_bytes, reader, progress);
+    } catch (const std::exception& e) {
+      std::strncpy(progress->error, e.what(), sizeof progress->error - 1);
+      code = 1;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  const bool waited = pid > 0 && ::waitpid(pid, &status, 0) == pid;
+  const Progress result = *progress;
+  ::munmap(shared, sizeof(Progress));
+  if (!waited) return;
+  if (WIFSIGNALED(status))
+    fail(path, "corrupt rawlog at object #" + std::to_string(result.object) + ": decoding it crashed MRPT (" +
+                   ::strsignal(WTERMSIG(status)) + ")");
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    throw InputError(result.error[0] ? result.error : path + ": the rawlog could not be decoded");
+}
+
+}  // namespace
+
+SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail(path, "file not found");
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a rawlog");
+  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "is not a regular file, not a rawlog");
+  const std::uint64_t content_bytes = check_gzip_complete(path);
+  trial_decode(path, content_bytes, options);
+  Reader reader(path, options);
+  read_objects(path, content_bytes, reader, nullptr);
   return reader.finish();
 }
 

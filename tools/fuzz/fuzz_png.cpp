@@ -1,0 +1,54 @@
+// libFuzzer target: PNG decoding of RGB-D frames, both the libdeflate fast
+// path (slam::texture::fast_read_*_png) and the io readers it falls back to
+// (OpenCV). The input is written to a file, as frames are read from files.
+// Only InputError may escape; a decoded image must be self-consistent, and
+// the fast path must agree with the io reader wherever it succeeds.
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "slam/io/error.hpp"
+#include "slam/io/images.hpp"
+#include "slam/texture/fast_png.hpp"
+
+namespace {
+
+void write_raw(const std::string& path, const std::uint8_t* data, std::size_t size) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) std::abort();
+  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
+  std::fclose(f);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::string path = "/tmp/slam_fuzz_png_" + std::to_string(::getpid()) + ".png";
+  write_raw(path, data, size);
+  slam::io::DepthImage16 depth;
+  slam::io::ColorImage color;
+  const bool fast_depth = slam::texture::fast_read_depth_png(path, depth);
+  if (fast_depth && (depth.width <= 0 || depth.height <= 0 ||
+                     depth.pixels.size() != static_cast<std::size_t>(depth.width) * depth.height))
+    std::abort();
+  const bool fast_color = slam::texture::fast_read_color_png(path, color);
+  if (fast_color && (color.width <= 0 || color.height <= 0 ||
+                     color.rgb.size() != static_cast<std::size_t>(color.width) * color.height * 3))
+    std::abort();
+  try {
+    const auto ref = slam::io::read_depth_png(path);
+    if (ref.pixels.size() != static_cast<std::size_t>(ref.width) * ref.height) std::abort();
+    if (fast_depth && (ref.width != depth.width || ref.height != depth.height || ref.pixels != depth.pixels)) std::abort();
+  } catch (const slam::io::InputError&) {
+  }
+  try {
+    const auto ref = slam::io::read_color_png(path);
+    if (ref.rgb.size() != static_cast<std::size_t>(ref.width) * ref.height * 3) std::abort();
+    if (fast_color && (ref.width != color.width || ref.height != color.height || ref.rgb != color.rgb)) std::abort();
+  } catch (const slam::io::InputError&) {
+  }
+  return 0;
+}
