@@ -22,9 +22,12 @@ target_link_libraries(slam_io
   PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc)
 slam_warnings(slam_io)
 
-slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
+slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io PkgConfig::LIBZIP)
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
 slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
 slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
+slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_log_checks_test SOURCES src/log_checks_test.cpp LIBS slam::io)
+slam_test(io_images_test SOURCES src/images_test.cpp LIBS slam::io)

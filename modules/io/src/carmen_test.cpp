@@ -207,6 +207,12 @@ TEST(Carmen, BadInputGivesOneClearError) {
   }
   expect_error(dir + "/missing.clf", {"missing.clf: file not found"});
   expect_error(dir, {"is a directory"});
+  // A "line" without end (a binary file, /dev/zero) stops at 4 MiB, in both readers.
+  const std::string endless(5 << 20, 'A');
+  test::write_file(dir + "/endless.clf", endless);
+  expect_error(dir + "/endless.clf", {"endless.clf: line 1: longer than 4 MiB without a line break"});
+  expect_error("/dev/zero", {"/dev/zero: line 1: longer than 4 MiB"});
+  EXPECT_THROW(io::parse_carmen_text(good + endless, {}, "endless"), io::InputError);
 }
 
 TEST(Carmen, TruncatedGzipIsAnError) {

@@ -1,6 +1,9 @@
 #include "slam/io/npz.hpp"
 
 #include <gtest/gtest.h>
+#include <zip.h>
+
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -113,5 +116,58 @@ np.savez(sys.argv[1] + '/np_s.npz', **d)
       const auto v = a.as_double();
       for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(v[i], key[0] == 'b' ? double(i % 2) : double(i)) << key;
     }
+  }
+}
+
+TEST(Npz, EntryDeclaringMoreThanItsDataCanHoldIsRefused) {
+  const auto dir = slam::test::temp_dir("npz");
+  const std::string path = dir + "/bomb.npz";
+  slam::io::write_npz(path, sample_arrays(), true);
+  std::ifstream in(path, std::ios::binary);
+  std::string zip((std::istreambuf_iterator<char>(in)), {});
+  // Declare 3.75 GiB for "counts.npy" in its local header and central directory.
+  std::size_t patched = 0;
+  for (std::size_t p = 0; (p = zip.find("PK", p)) != std::string::npos; p += 2) {
+    const bool local = zip.compare(p, 4, "PK\x03\x04") == 0, central = zip.compare(p, 4, "PK\x01\x02") == 0;
+    if ((!local && !central) || zip.compare(p + (local ? 30 : 46), 10, "counts.npy") != 0) continue;
+    const std::uint32_t size = 0xF0000000u;
+    std::memcpy(&zip[p + (local ? 22 : 24)], &size, 4);
+    ++patched;
+  }
+  ASSERT_EQ(patched, 2u);
+  slam::test::write_file(path, zip);
+  try {
+    NpzFile::read(path);
+    FAIL() << "read a zip bomb";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.npz: entry 'counts' declares 4026531840 bytes from"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Npz, AnUnreadableEntryFailsOnlyWhenUsed) {
+  const auto dir = slam::test::temp_dir("npz");
+  const std::string path = dir + "/s.npz";
+  slam::io::write_npz(path, sample_arrays(), false);
+  // Append a string array (dtype '<U2') as one more entry.
+  std::string header = "{'descr': '<U2', 'fortran_order': False, 'shape': (1,), }";
+  while ((10 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::string npy = std::string("\x93NUMPY\x01\x00", 8) + char(header.size()) + char(0) + header +
+                    std::string("h\0\0\0i\0\0\0", 8);
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), 0, &err);
+  ASSERT_NE(z, nullptr);
+  zip_source_t* src = zip_source_buffer(z, npy.data(), npy.size(), 0);
+  ASSERT_GE(zip_file_add(z, "name.npy", src, ZIP_FL_OVERWRITE), 0);
+  ASSERT_EQ(zip_close(z), 0);
+  const auto f = NpzFile::read(path);
+  EXPECT_EQ(f.keys().size(), 5u);
+  EXPECT_EQ(f.vector("time_stamps"), (std::vector<double>{0.5, 1.5}));
+  try {
+    f.at("name");
+    FAIL() << "read a string array";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.npz: key 'name': unsupported dtype '<U2'"), std::string::npos) << e.what();
   }
 }

@@ -5,6 +5,7 @@
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -174,4 +175,34 @@ TEST(Rawlog, BadInputGivesOneClearError) {
   const std::string gz = read_bytes(dir + "/good.rawlog.gz");
   test::write_file(dir + "/cut.rawlog.gz", gz.substr(0, gz.size() / 2));
   expect_error(dir + "/cut.rawlog.gz", "cut.rawlog.gz: ");
+}
+
+// MRPT sizes containers from counts in the file; one corrupt count must give
+// an error naming the object, not gigabytes of memory or a crash.
+TEST(Rawlog, CorruptCountsAreErrorsNotBombs) {
+  const auto dir = test::temp_dir("rawlog");
+  const auto log = sample_log();
+  io::RawlogWriteOptions plain;
+  plain.gzip_level = 0;
+  io::write_rawlog(log, dir + "/good.rawlog", log.scan_odometry, plain);
+  const std::string bytes = read_bytes(dir + "/good.rawlog");
+  const std::uint32_t huge = 0x7fffffff;
+  // The action count of the first CActionCollection (right after its version byte).
+  const std::string actions = std::string(1, char(0x80 | 28)) + "mrpt::obs::CActionCollection";
+  ASSERT_EQ(bytes.find(actions), 0u);
+  std::string bad = bytes;
+  std::memcpy(&bad[actions.size() + 1], &huge, 4);
+  test::write_file(dir + "/actions.rawlog", bad);
+  expect_error(dir + "/actions.rawlog", "actions.rawlog: corrupt rawlog at object #0: it declares more data than");
+  // The beam count of the first scan.
+  const std::string scan = std::string(1, char(0x80 | 34)) + "mrpt::obs::CObservation2DRangeScan";
+  const std::size_t at = bytes.find(scan);
+  ASSERT_NE(at, std::string::npos);
+  const std::uint32_t beams = static_cast<std::uint32_t>(log.scans[0]->getScanSize());
+  const std::size_t n_at = bytes.find(std::string(reinterpret_cast<const char*>(&beams), 4), at + scan.size());
+  ASSERT_LT(n_at, at + scan.size() + 200);
+  bad = bytes;
+  std::memcpy(&bad[n_at], &huge, 4);
+  test::write_file(dir + "/beams.rawlog", bad);
+  expect_error(dir + "/beams.rawlog", "beams.rawlog: corrupt rawlog at object #1");
 }

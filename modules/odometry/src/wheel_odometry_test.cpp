@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "slam/io/ece276a.hpp"
+#include "slam/io/error.hpp"
 #include "test_support.hpp"
 
 using namespace slam;
@@ -161,4 +162,51 @@ TEST(WheelOdometry, RepairsIncrementsThatLostTheReverseSign) {
   for (auto& o : log.odometry) o->velocityLocal.vx = 0.5;
   EXPECT_NEAR(odometry::from_odometry_observations(log, true, &repaired).back().pose.x(), 2.0, 1e-12);
   EXPECT_EQ(repaired, 0u);
+}
+
+TEST(WheelOdometry, ImpossibleIncrementsKeepThePreviousSpeeds) {
+  const double v = 0.5, w = 0.0;
+  auto log = synthetic_log(v, w, 10.0, 0.0, 0.0);
+  log.encoders[200].fr = 1 << 30;  // a million ticks in 25 ms
+  log.encoders[300].rl = -(1 << 22);
+  odometry::OdometryOptions o;
+  odometry::MotionStats stats;
+  const auto steps = odometry::motion_steps(log, o, &stats);
+  EXPECT_EQ(stats.clipped_steps, 2u);
+  EXPECT_GT(stats.max_clipped_speed, 1e6);
+  EXPECT_DOUBLE_EQ(stats.first_clipped_t, log.encoders[200].t);
+  EXPECT_NEAR(odometry::path_length(steps), v * 10.0, 0.01);  // as if the samples were whole
+  std::vector<std::string> warnings;
+  odometry::check_motion(stats, steps.size(), o, "/data/Encoders20.npz", warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("Encoders20.npz: 2 of 400 encoder intervals imply a wheel speed above [odometry] "
+                             "max_speed = 10 m/s"),
+            std::string::npos)
+      << warnings[0];
+  // Wrong units everywhere: an error, not a run on made-up speeds.
+  o.meters_per_tick = 2.2;
+  odometry::motion_steps(log, o, &stats);
+  EXPECT_EQ(stats.clipped_steps, 400u);
+  try {
+    odometry::check_motion(stats, 400, o, "/data/Encoders20.npz", warnings);
+    FAIL() << "no error for 400 impossible intervals";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/data/Encoders20.npz: 400 of 400"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("meters_per_tick = 2.2 is wrong"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WheelOdometry, LimitSpeedDropsJumpsAndReintegrates) {
+  std::vector<odometry::TimedPose> tr;
+  for (int i = 0; i <= 10; ++i) tr.push_back({0.1 * i, {0.05 * i, 0.0, 0.0}});
+  for (int i = 6; i <= 10; ++i) tr[i].pose.x_incr(1e6);  // an odometry reset (or corruption) at 6
+  double fastest = 0;
+  EXPECT_EQ(odometry::limit_speed(tr, 10.0, &fastest), 1u);
+  EXPECT_GT(fastest, 1e6);
+  EXPECT_NEAR(tr[6].pose.x(), 0.25, 1e-9);  // the jump became no motion
+  EXPECT_NEAR(tr[10].pose.x(), 0.45, 1e-9);  // the steps after it kept their motion
+  // Equal stamps cannot judge a speed: nothing changes.
+  std::vector<odometry::TimedPose> same = {{5.0, {0, 0, 0}}, {5.0, {100, 0, 0}}, {5.0, {200, 0, 0}}};
+  EXPECT_EQ(odometry::limit_speed(same, 10.0), 0u);
+  EXPECT_EQ(same[2].pose.x(), 200.0);
 }

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "slam/io/error.hpp"
 #include "synthetic_floor.hpp"
 
 namespace slam::texture {
@@ -142,6 +143,21 @@ TEST(FastPng, CorruptFilesAreRejected) {
   EXPECT_FALSE(fast_read_depth_png(path, d));
   EXPECT_FALSE(fast_read_depth_png(temp_file("missing.png"), d));
   EXPECT_THROW(read_depth_frame(temp_file("missing.png"), d), std::exception);
+}
+
+TEST(FastPng, ADirectoryNamedLikeAFrameIsAnErrorNotABadAlloc) {
+  const auto dir = temp_file("frame_dir.png");
+  std::filesystem::create_directories(dir);
+  io::DepthImage16 d;
+  io::ColorImage c;
+  EXPECT_FALSE(fast_read_depth_png(dir, d));
+  EXPECT_FALSE(fast_read_color_png(dir, c));
+  try {
+    read_color_frame(dir, c);
+    FAIL() << "read a directory as a frame";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame_dir.png: is a directory, not an image"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
