@@ -15,6 +15,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/log_checks.hpp"
 #include "slam/io/map_image.hpp"
+#include "slam/io/output_folder.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/rbpf/map_update.hpp"
 #include "texture_stage.hpp"
@@ -129,9 +130,10 @@ void Pipeline::run() {
   Json stages;
   stages.begin_object();
 
-  // Temporaries of a run killed between a write and its rename (SIGKILL).
-  std::size_t stale = 0;
-  for (const std::string& d : {c.output.dir, c.output.dir + "/snapshots"}) stale += io::remove_stale_temp_files(d);
+  // The output folder is checked before any work; the run writes into its
+  // staging folder, which replaces the previous outputs as a set at the end.
+  io::OutputFolder output(c.output.dir);
+  const std::string& out_dir = output.staging();
 
   auto t0 = Clock::now();
   io::SensorLog log;
@@ -143,9 +145,9 @@ void Pipeline::run() {
   if (g_stop_requested) throw Interrupted("interrupted while loading the data");
   clip(log, c.input.max_seconds);
   io::check_log(log);
-  if (stale > 0)
-    log.warnings.push_back(c.output.dir + ": removed " + std::to_string(stale) +
-                           " temporary files that a killed run left behind");
+  if (output.stale_removed() > 0)
+    log.warnings.push_back(c.output.dir + ": removed " + std::to_string(output.stale_removed()) +
+                           " temporary files or folders that a killed run left behind");
   stages.field("load_s", seconds_since(t0));
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
@@ -189,7 +191,7 @@ void Pipeline::run() {
   SlamStageResult slam;
   const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();
   if (run_slam) {
-    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
+    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, out_dir, c.quiet);
     estimate = slam.trajectory;
     // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
     if (g_stop_requested && dead_reckoning.size() > estimate.size()) dead_reckoning.resize(estimate.size());
@@ -199,7 +201,7 @@ void Pipeline::run() {
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
                           dead_reckoning.size() == log.scans.size();
   if (run_refine) {
-    io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
+    io::write_tum(out_dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
     refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
     estimate = refined.trajectory;
     stages.field("refine_s", refined.seconds);
@@ -209,14 +211,13 @@ void Pipeline::run() {
     for (const auto& p : estimate) poses.push_back(p.pose);
     const auto& f = c.slam.filter;
     const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
-    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
+    slam.map_geo = write_map_outputs(out_dir, map, dead_reckoning, estimate);
     stages.field("refined_map_s", seconds_since(t_map));
   }
 
   // Outputs.
   t0 = Clock::now();
-  fs::create_directories(c.output.dir);
-  const std::string dir = c.output.dir + "/";
+  const std::string dir = out_dir + "/";
   io::write_tum(dir + "trajectory.tum", to_tum(estimate), "final estimate, one row per lidar (else encoder) stamp");
   io::write_tum(dir + "dead_reckoning.tum", to_tum(dead_reckoning), "dead reckoning from encoders + IMU");
   {
@@ -235,7 +236,7 @@ void Pipeline::run() {
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
   TextureStageResult texture;
   if (c.input.use_camera) {
-    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, c.output.dir, c.quiet);
+    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, out_dir, c.quiet);
     stages.field("texture_s", texture.seconds);
   }
   stages.end_object();
@@ -269,8 +270,9 @@ void Pipeline::run() {
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();
   io::write_text_file(dir + "summary.json", j.str() + "\n");
+  output.commit();
   if (!c.quiet) {
-    std::cerr << "wrote " << estimate.size() << " poses to " << dir << "trajectory.tum; final pose " << end
+    std::cerr << "wrote " << estimate.size() << " poses to " << c.output.dir << "/trajectory.tum; final pose " << end
               << "; path " << path_length << " m\n";
   }
 }

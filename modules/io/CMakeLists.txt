@@ -4,6 +4,7 @@ add_library(slam_io
   src/error.cpp
   src/address_space_cap.cpp
   src/atomic_file.cpp
+  src/output_folder.cpp
   src/npy.cpp
   src/npz.cpp
   src/sensor_log.cpp

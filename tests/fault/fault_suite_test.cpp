@@ -65,13 +65,18 @@ bool gzip_complete(const std::string& path) {
   return got == 0 && err == Z_OK;
 }
 
-// Every file under `dir` is a complete one of its kind; no temporaries remain.
+// Every file under `dir` is a complete one of its kind; no temporaries or
+// staging folders remain.
 void expect_outputs_complete(const std::string& dir) {
   ASSERT_TRUE(fs::is_directory(dir)) << dir;
   static const std::regex temp_name(R"(^\..+\.tmp[0-9]+(\.[^.]*)?$)");
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_directory()) continue;
     const std::string name = e.path().filename().string(), ext = e.path().extension().string(), p = e.path().string();
+    if (e.is_directory()) {
+      EXPECT_EQ(name.rfind(".staging.", 0), std::string::npos) << "staging folder left behind: " << p;
+      continue;
+    }
+    if (name == ".slam_outputs") continue;  // the manifest of the current set
     EXPECT_FALSE(std::regex_match(name, temp_name)) << "temporary left behind: " << p;
     EXPECT_GT(fs::file_size(p), 0u) << "empty output: " << p;
     if (ext == ".tum") {
@@ -93,15 +98,17 @@ void expect_outputs_complete(const std::string& dir) {
   }
 }
 
-// Outputs written by slam_app (snapshots aside).
+// Everything in an output folder (hidden files and folders too).
 std::vector<std::string> outputs_in(const std::string& dir) {
   std::vector<std::string> names;
   if (!fs::is_directory(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
+
+// The staging folder a running slam_app writes into.
+std::string staging_of(const std::string& out, pid_t pid) { return out + "/.staging." + std::to_string(pid); }
 
 // A bad input: exit 1 with one error line naming the file (or key) and the
 // problem, bounded memory, and no output at all.
@@ -306,10 +313,10 @@ INSTANTIATE_TEST_SUITE_P(LimitKiB, FaultFullDisk, ::testing::Values(4, 12, 64, 1
 
 // --- 4. Signals ---------------------------------------------------------------
 
-// Polls until `path` exists, then sends `sig` once.
-std::function<bool(pid_t, double)> signal_when_exists(const std::string& path, int sig) {
+// Polls until `file` exists in the child's staging folder, then sends `sig` once.
+std::function<bool(pid_t, double)> signal_when_staged(const std::string& out, const std::string& file, int sig) {
   return [=](pid_t pid, double) {
-    if (!fs::exists(path)) return true;
+    if (!fs::exists(staging_of(out, pid) + "/" + file)) return true;
     ::kill(pid, sig);
     return false;
   };
@@ -319,7 +326,7 @@ std::function<bool(pid_t, double)> signal_when_exists(const std::string& path, i
 // hidden temporaries stayed behind.
 TEST_F(Fault, SigtermDuringSlamWritesThePartProcessed) {
   ChildRun run;
-  run.poll = signal_when_exists(out_ + "/snapshots/snapshot_100.png", SIGTERM);
+  run.poll = signal_when_staged(out_, "snapshots/snapshot_100.png", SIGTERM);
   const auto r = run_app(args(false, "snapshot_every = 100\n"), run);
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << slam::fault::describe(r) << "\n" << r.output;
   EXPECT_TRUE(has(r.output, "interrupted (SIGTERM): outputs cover the part processed")) << r.output;
@@ -380,22 +387,30 @@ pid_t dead_pid() {
   return pid;
 }
 
-// Killed between a write and its rename (SIGKILL: no handler runs), a run
-// leaves its temporary; the next run removes it, but not a live process's.
+// Killed (SIGKILL: no handler runs), a run leaves its staging folder and any
+// temporary in it; the next run removes them, but not a live process's.
 TEST_F(Fault, StaleTemporariesAreRemovedAtStart) {
   fs::create_directories(out_ + "/snapshots");
   const std::string dead = std::to_string(dead_pid()), live = std::to_string(::getpid());
   const std::vector<std::string> stale = {out_ + "/.trajectory.tmp" + dead + ".tum",
-                                          out_ + "/snapshots/.snapshot_5.tmp" + dead + ".png"};
-  const std::string owned = out_ + "/.map.tmp" + live + ".pgm";
-  for (const auto& f : stale) slam::fault::write_bytes(f, "half");
-  slam::fault::write_bytes(owned, "half");
+                                          out_ + "/snapshots/.snapshot_5.tmp" + dead + ".png",
+                                          out_ + "/.staging." + dead + "/map.pgm"};
+  const std::vector<std::string> owned = {out_ + "/.map.tmp" + live + ".pgm", out_ + "/.staging." + live + "/map.pgm"};
+  for (const auto& f : stale) {
+    fs::create_directories(fs::path(f).parent_path());
+    slam::fault::write_bytes(f, "half");
+  }
+  for (const auto& f : owned) {
+    fs::create_directories(fs::path(f).parent_path());
+    slam::fault::write_bytes(f, "half");
+  }
   const auto r = run_app(args());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(has(r.output, "removed 2 temporary files that a killed run left behind")) << r.output;
+  EXPECT_TRUE(has(r.output, "removed 3 temporary files or folders that a killed run left behind")) << r.output;
   for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
-  EXPECT_TRUE(fs::exists(owned)) << "a live process's temporary was removed";
-  fs::remove(owned);
+  for (const auto& f : owned) EXPECT_TRUE(fs::exists(f)) << "a live process's file was removed: " << f;
+  fs::remove(owned[0]);
+  fs::remove_all(fs::path(owned[1]).parent_path());
   expect_outputs_complete(out_);
 }
 
@@ -408,23 +423,87 @@ std::size_t temporaries_in(const std::string& dir) {
   return n;
 }
 
-// SIGKILL while a snapshot is between its write and its rename: the
-// temporary stays (no handler can run), and the next run removes it.
+// SIGKILL while a snapshot is between its write and its rename: the staging
+// folder and the temporary in it stay (no handler can run), the previous
+// outputs are untouched, and the next run removes the leftovers.
 TEST_F(Fault, SigkillBetweenWriteAndRenameIsCleanedByTheNextRun) {
+  ASSERT_EQ(run_app(args()).exit_code, 0);
+  const std::string before = text_of(out_ + "/trajectory.tum");
   ChildRun run;
+  pid_t killed_pid = 0;
   run.poll = [&](pid_t pid, double seconds) {
+    killed_pid = pid;
     if (temporaries_in(out_) == 0 && seconds < 30) return true;
     ::kill(pid, SIGKILL);
     return false;
   };
   const auto killed = run_app(args(false, "snapshot_every = 1\n"), run);
   EXPECT_EQ(killed.term_signal, SIGKILL) << slam::fault::describe(killed) << "\n" << killed.output;
-  const std::size_t left = temporaries_in(out_);
+  EXPECT_TRUE(fs::is_directory(staging_of(out_, killed_pid)));
+  EXPECT_EQ(text_of(out_ + "/trajectory.tum"), before) << "a killed run changed the previous outputs";
   const auto r = run_app(args());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  if (left > 0) EXPECT_TRUE(has(r.output, "removed " + std::to_string(left) + " temporary files")) << r.output;
-  else std::cerr << "note: the kill came after the rename; no temporary was left to clean\n";
+  EXPECT_TRUE(has(r.output, "removed 1 temporary files or folders")) << r.output;
   expect_outputs_complete(out_);
+}
+
+// Checksums of every file in a folder, by name.
+std::map<std::string, std::size_t> contents_of(const std::string& dir) {
+  std::map<std::string, std::size_t> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file())
+      out[fs::relative(e.path(), dir).string()] = std::hash<std::string>{}(text_of(e.path().string()));
+  return out;
+}
+
+// A failed run left a new trajectory.tum beside the old summary.json (which
+// said 100 particles). Now it leaves the previous run's outputs as they were.
+TEST_F(Fault, FailedRunLeavesThePreviousOutputsWhole) {
+  ASSERT_EQ(run_app(args(true)).exit_code, 0);
+  const auto before = contents_of(out_);
+  ASSERT_GT(before.size(), 10u);
+  ChildRun full_disk;
+  full_disk.file_size = 32 << 10;  // the trajectories (77 KiB) cannot be written
+  auto a = args(true);
+  a.insert(a.end(), {"--set", "slam.particles=30"});
+  const auto r = run_app(a, full_disk);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has(r.output, "cannot write output: File too large")) << r.output;
+  EXPECT_EQ(contents_of(out_), before) << "the failed run changed the previous outputs";
+  expect_outputs_complete(out_);
+}
+
+// A run replaces the previous outputs as a set: files the previous run wrote
+// and this one did not (here the texture) go; the user's own files stay.
+TEST_F(Fault, SuccessfulRunReplacesThePreviousSet) {
+  ASSERT_EQ(run_app(args(true, "snapshot_every = 400\n")).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out_ + "/texture.png"));
+  ASSERT_TRUE(fs::exists(out_ + "/snapshots/snapshot_400.png"));
+  slam::fault::write_bytes(out_ + "/my_notes.txt", "mine\n");
+  const auto r = run_app(args(false));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* gone : {"texture.png", "texture.yaml", "texture_path.png", "snapshots"})
+    EXPECT_FALSE(fs::exists(out_ + "/" + gone)) << gone << " of the previous run is still there";
+  EXPECT_TRUE(fs::exists(out_ + "/trajectory.tum"));
+  EXPECT_EQ(text_of(out_ + "/my_notes.txt"), "mine\n");
+  fs::remove(out_ + "/my_notes.txt");
+  expect_outputs_complete(out_);
+}
+
+TEST_F(Fault, OutputFolderIsCheckedBeforeAnyWork) {
+  slam::fault::write_bytes(root_ + "/a_file", "x");
+  auto a = args();
+  a.back() = root_ + "/a_file";
+  auto r = run_app(a);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has(r.output, root_ + "/a_file: the output folder exists and is not a folder")) << r.output;
+  // Checked before the data are even looked at: a missing data folder is not what it reports.
+  a.back() = root_ + "/a_file/out";
+  a.insert(a.end(), {"--set", "input.path=" + root_ + "/no_data"});
+  r = run_app(a);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has(r.output, root_ + "/a_file/out: cannot create the output folder")) << r.output;
+  EXPECT_FALSE(has(r.output, "no_data")) << r.output;
 }
 
 // --- 5. Degenerate data -------------------------------------------------------
