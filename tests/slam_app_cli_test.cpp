@@ -107,9 +107,12 @@ TEST(SlamAppCli, BadInputsFailWithMessages) {
   const std::vector<Case> cases = {
       {"", "--ini FILE is required"},
       {"--ini " + dir + "/missing.ini", "missing.ini: ini file not found"},
-      {"--ini " + ini + " --set input.bogus=1", "[input] bogus: unknown key"},
+      {"--ini " + ini + " --set input.bogus=1", "--set input.bogus: unknown key"},
       {"--ini " + ini + " --set input.dataset=6", "Encoders6.npz: file not found"},
-      {"--ini " + ini + " --set input.dataset=x", "[input] dataset: expected a number"},
+      {"--ini " + ini + " --set input.dataset=x", "--set input.dataset: expected a number, got 'x'"},
+      {"--ini " + ini + " --set slam.particles=", "--set slam.particles=: empty value (leave the --set out to keep "
+                                                  "the default 100)"},
+      {"--ini " + dir, dir + ": is a directory, not an ini file"},
       {"--ini " + ini + " --set nodot", "--set expects SECTION.KEY=VALUE"},
       {"--ini " + ini + " --frobnicate", "unknown argument '--frobnicate'"},
       {"--ini " + ini + " --set input.use_lidar=true", "Hokuyo5.npz: file not found"},

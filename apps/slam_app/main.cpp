@@ -76,6 +76,8 @@ int run(int argc, char** argv) {
     usage(std::cerr);
     throw std::runtime_error("--ini FILE is required");
   }
+  if (std::filesystem::is_directory(ini_path))
+    throw slam::io::InputError(ini_path + ": is a directory, not an ini file (--ini takes the file, e.g. config/ds20.ini)");
   std::ifstream in(ini_path);
   if (!in) throw slam::io::InputError(ini_path + ": ini file not found or unreadable");
   std::stringstream text;

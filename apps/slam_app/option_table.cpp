@@ -54,7 +54,13 @@ void OptionTable::describe_section(const std::string& section, const std::string
 
 void OptionTable::load(const mrpt::config::CConfigFileBase& ini, const std::string& ini_name,
                        const std::string& base_dir, const std::vector<std::string>& cwd_keys) const {
-  auto where = [&](const std::string& s, const std::string& k) { return ini_name + ": [" + s + "] " + k; };
+  // A key given with --set is blamed on --set, not on the ini file.
+  auto from_cli = [&](const std::string& s, const std::string& k) {
+    return std::find(cwd_keys.begin(), cwd_keys.end(), s + "." + k) != cwd_keys.end();
+  };
+  auto where = [&](const std::string& s, const std::string& k) {
+    return from_cli(s, k) ? "--set " + s + "." + k : ini_name + ": [" + s + "] " + k;
+  };
   std::vector<std::string> sections;
   ini.getAllSections(sections);
   for (const auto& s : sections) {
@@ -69,6 +75,10 @@ void OptionTable::load(const mrpt::config::CConfigFileBase& ini, const std::stri
   for (const auto& e : entries_) {
     const std::string raw = trim(ini.read_string(e.section, e.key, "", false));
     if (raw.empty()) {
+      // "--set slam.particles=" asks for something; keeping the default silently would not be it.
+      if (from_cli(e.section, e.key))
+        throw std::runtime_error(where(e.section, e.key) + "=: empty value (leave the --set out to keep the default " +
+                                 (e.default_text.empty() ? std::string("\"\"") : e.default_text) + ")");
       if (e.required) throw std::runtime_error(where(e.section, e.key) + ": required key is missing");
       continue;
     }
@@ -90,11 +100,10 @@ void OptionTable::load(const mrpt::config::CConfigFileBase& ini, const std::stri
             }
             *p = raw;
             if (e.kind == Kind::Path) {
-              const bool from_cli =
-                  std::find(cwd_keys.begin(), cwd_keys.end(), e.section + "." + e.key) != cwd_keys.end();
               const std::filesystem::path path(raw);
               if (path.is_relative())
-                *p = (from_cli ? std::filesystem::current_path() / path : std::filesystem::path(base_dir) / path)
+                *p = (from_cli(e.section, e.key) ? std::filesystem::current_path() / path
+                                                 : std::filesystem::path(base_dir) / path)
                          .lexically_normal()
                          .string();
             }

@@ -37,7 +37,8 @@ class OptionTable {
   /// Relative paths resolve against `base_dir` (the ini file's folder), except
   /// keys listed in `cwd_keys` ("section.key", given on the command line),
   /// which resolve against the working directory. Throws std::runtime_error
-  /// whose message names `ini_name`, the section and the key.
+  /// whose message names `ini_name`, the section and the key, or "--set
+  /// section.key" for a key given there (an empty --set value is an error).
   void load(const mrpt::config::CConfigFileBase& ini, const std::string& ini_name, const std::string& base_dir,
             const std::vector<std::string>& cwd_keys) const;
 

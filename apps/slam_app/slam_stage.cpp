@@ -3,9 +3,15 @@
 #include <mrpt/io/CMemoryStream.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <iostream>
 
 #include "json.hpp"
@@ -95,6 +101,64 @@ void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSl
   io::write_color_png(dir + "snapshots/snapshot_" + std::to_string(scan) + ".png", img);
 }
 
+std::string gib(double bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return buf;
+}
+
+// Physical memory, or the address-space limit if lower.
+double available_memory() {
+  double bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  rlimit as{};
+  if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(as.rlim_cur));
+  return bytes;
+}
+
+// Options no machine here can run (a billion particles, a micrometre grid)
+// are refused before anything is allocated, naming the key to change. The
+// map spans at least the odometry and the beam end points seen from it.
+void check_memory(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+                  const std::vector<odometry::TimedPose>& odometry) {
+  double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  auto add = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  for (std::size_t i = 0; i < odometry.size() && i < log.scans.size(); ++i) {
+    const auto& p = odometry[i].pose;
+    add(p.x(), p.y());
+    const auto& s = *log.scans[i];
+    const std::size_t n = s.getScanSize();
+    const mrpt::poses::CPose3D sensor = mrpt::poses::CPose3D(p) + s.sensorPose;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = s.getScanRange(k);
+      if (!s.getScanRangeValidity(k) || !(r > fo.map.min_range) || !(r < fo.map.max_range)) continue;
+      const double a = n > 1 ? -0.5 * s.aperture + s.aperture * double(k) / double(n - 1) : 0.0;
+      const double b = sensor.yaw() + (s.rightToLeft ? a : -a);
+      add(sensor.x() + r * std::cos(b), sensor.y() + r * std::sin(b));
+    }
+  }
+  if (x0 > x1) return;
+  const double w = x1 - x0, h = y1 - y0;
+  const double need = rbpf::RbpfSlam::memory_lower_bound(fo, w, h), have = available_memory();
+  if (need <= have) return;
+  const double particles_alone = rbpf::RbpfSlam::memory_lower_bound(fo, 0, 0);
+  char area[96];
+  std::snprintf(area, sizeof area, "%.0f x %.0f m", w, h);
+  if (particles_alone > have / 2)
+    throw std::runtime_error("[slam] particles = " + std::to_string(fo.particles) + ": the filter needs at least " +
+                             gib(need) + ", more than the " + gib(have) + " available; lower [slam] particles");
+  char res[32];
+  std::snprintf(res, sizeof res, "%g", fo.map.resolution);
+  throw std::runtime_error("[slam] resolution = " + std::string(res) + " m: maps of the " + area +
+                           " the scans cover need at least " + gib(need) + " for " + std::to_string(fo.particles) +
+                           " particles, more than the " + gib(have) +
+                           " available; raise [slam] resolution (or check the odometry)");
+}
+
 }  // namespace
 
 io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf::GridMap& map,
@@ -161,6 +225,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   SlamStageResult result;
   rbpf::RbpfOptions fo = o.filter;
   fo.seed = static_cast<unsigned long long>(o.seed);
+  check_memory(fo, log, odometry_at_scans);
   rbpf::RbpfSlam slam(fo, noise);
   const std::string dir = dir_in + "/";
   fs::create_directories(dir);

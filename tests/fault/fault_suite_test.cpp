@@ -604,6 +604,54 @@ TEST_F(Fault, StringArrayWhereNumbersAreNeededNamesTheKey) {
   expect_input_error(run_app(args()), data_ + "/Encoders20.npz: key 'time_stamps'", "unsupported dtype '<U5'", out_);
 }
 
+// "--ini DIR" said "required key is missing"; --set errors were blamed on
+// the ini file; "--set slam.particles=" silently kept the default.
+TEST_F(Fault, CommandLineMistakesAreNamedAsSuch) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::string ini_file = ini(false, "[odometry]\nmeters_per_tick = 0.0022\n");
+  const std::vector<Case> cases = {
+      {{"--ini", data_}, data_ + ": is a directory, not an ini file"},
+      {{"--ini", ini_file, "--set", "odometry.meters_per_tick=fast"},
+       "--set odometry.meters_per_tick: expected a number, got 'fast'"},
+      {{"--ini", ini_file, "--set", "slam.particles="},
+       "--set slam.particles=: empty value (leave the --set out to keep the default 100)"},
+      {{"--ini", ini_file, "--set", "slam.partikles=10"}, "--set slam.partikles: unknown key"},
+  };
+  for (const auto& c : cases) {
+    auto a = c.args;
+    a.insert(a.end(), {"--out", out_});
+    const auto r = run_app(a);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_TRUE(has(r.output, "slam_app: error: " + c.message)) << "expected '" << c.message << "' in:\n" << r.output;
+    EXPECT_FALSE(has(r.output, "run.ini")) << "blamed on the ini file:\n" << r.output;
+    EXPECT_TRUE(outputs_in(out_).empty());
+  }
+  // A bad value in the ini file is still the ini file's.
+  slam::fault::write_bytes(ini_file, text_of(ini_file) + "[input]\nmax_seconds = soon\n");
+  const auto r = run_app({"--ini", ini_file, "--out", out_});
+  EXPECT_TRUE(has(r.output, ini_file + ": [input] max_seconds: expected a number, got 'soon'")) << r.output;
+}
+
+// slam.particles=1000000000 or slam.resolution=1e-5 gave a bare std::bad_alloc.
+TEST_F(Fault, OptionsNoMachineCanRunAreRefusedWithTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"slam.particles=1000000000", "[slam] particles = 1000000000: the filter needs at least "},
+      {"slam.resolution=1e-5", "[slam] resolution = 1e-05 m: maps of the 7 x 5 m the scans cover need at least "},
+  };
+  for (const auto& [set, message] : cases) {
+    auto a = args();
+    a.insert(a.end(), {"--set", set});
+    const auto r = run_app(a);
+    EXPECT_EQ(r.exit_code, 1) << slam::fault::describe(r) << "\n" << r.output;
+    EXPECT_TRUE(has(r.output, "slam_app: error: " + message)) << "expected '" << message << "' in:\n" << r.output;
+    EXPECT_LT(r.peak_rss_mib, kPeakLimitMib);
+    EXPECT_TRUE(outputs_in(out_).empty());
+  }
+}
+
 // gave std::bad_alloc
 TEST_F(Fault, DirectoryNamedLikeAnImageIsAnError) {
   const std::string png = data_ + "/dataRGBD/RGB20/rgb20_3.png";

@@ -41,6 +41,15 @@ RbpfSlam::RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& nois
   check(options_);
 }
 
+double RbpfSlam::memory_lower_bound(const RbpfOptions& o, double width, double height) {
+  // GridMap::reserve keeps 4 spare tiles on each side.
+  const double tile_m = GridMap::kTileSize * o.map.resolution;
+  const double tiles = (std::ceil(width / tile_m) + 9) * (std::ceil(height / tile_m) + 9);
+  const double table = tiles * sizeof(std::shared_ptr<GridMap::Tile>);
+  const double maps = o.single_map ? 1.0 : static_cast<double>(o.particles);
+  return static_cast<double>(o.particles) * (sizeof(Particle) + sizeof(PathNode)) + maps * table;
+}
+
 void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
   GridMap first(options_.map.resolution);
   insert_scan(first, scan, in.odometry, options_.map);

@@ -68,6 +68,11 @@ class RbpfSlam {
   std::size_t map_memory_bytes() const;
   const RbpfOptions& options() const { return options_; }
 
+  /// Bytes a filter with these options needs at least for a map spanning
+  /// `width` x `height` metres (the particles and every map's tile table; the
+  /// tiles come on top), so a caller can refuse options no machine can run.
+  static double memory_lower_bound(const RbpfOptions& options, double width, double height);
+
  private:
   struct PathNode {
     std::size_t scan;
