@@ -96,7 +96,13 @@ int run(int argc, char** argv) {
   if (!out_dir.empty()) config.output.dir = out_dir;
   config.quiet = quiet;
 
-  slam::app::Pipeline(config).run();
+  try {
+    slam::app::Pipeline(config).run();
+  } catch (const std::bad_alloc&) {
+    throw slam::io::InputError(config.input.path +
+                               ": out of memory while processing it (lower [slam] particles or raise [slam] "
+                               "resolution; the previous outputs in " + config.output.dir + " are unchanged)");
+  }
   if (slam::app::g_stop_requested) {
     std::cerr << "interrupted (" << (g_signal == SIGTERM ? "SIGTERM" : "SIGINT")
               << "): outputs cover the part processed\n";

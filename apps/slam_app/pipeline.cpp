@@ -125,14 +125,25 @@ void clip(io::SensorLog& log, double max_seconds) {
 }  // namespace
 
 void Pipeline::run() {
+  // The output folder is checked before any work; the run writes into its
+  // staging folder, which replaces the previous outputs as a set at the end.
+  io::OutputFolder output(config_.output.dir);
+  try {
+    run_into(output);
+  } catch (const io::InputError& e) {
+    // Name the output file where it was going, not where it was staged.
+    std::string m = e.what();
+    const std::string staged = output.staging();
+    for (std::size_t p; (p = m.find(staged)) != std::string::npos;) m.replace(p, staged.size(), output.dir());
+    throw io::InputError(m);
+  }
+}
+
+void Pipeline::run_into(io::OutputFolder& output) {
   const auto& c = config_;
   const auto t_start = Clock::now();
   Json stages;
   stages.begin_object();
-
-  // The output folder is checked before any work; the run writes into its
-  // staging folder, which replaces the previous outputs as a set at the end.
-  io::OutputFolder output(c.output.dir);
   const std::string& out_dir = output.staging();
 
   auto t0 = Clock::now();

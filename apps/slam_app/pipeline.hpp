@@ -4,6 +4,10 @@
 
 #include "app_config.hpp"
 
+namespace slam::io {
+class OutputFolder;
+}
+
 namespace slam::app {
 
 /// Set by SIGINT or SIGTERM: the pipeline stops at the next scan and still
@@ -25,6 +29,7 @@ class Pipeline {
   void run();
 
  private:
+  void run_into(io::OutputFolder& output);
   AppConfig config_;
 };
 

@@ -254,7 +254,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
 
   // Outputs.
   const auto& map = slam.best_map();
-  result.map_geo = write_map_outputs(dir, map, dead_reckoning, result.trajectory);
+  result.map_geo = write_map_outputs(dir_in, map, dead_reckoning, result.trajectory);
   const auto& g = result.map_geo;
   io::write_tum(dir + "trajectory_online.tum", to_tum(slam.online_trajectory()),
                 "online SLAM estimate (" + fo.online_estimate + " particle as known at each stamp)");

@@ -43,7 +43,15 @@ constexpr std::size_t kScans = 818;     // lidar scans (and encoder samples) of 
 ChildResult run_app(const std::vector<std::string>& args, ChildRun run = {}) {
   run.argv = {SLAM_APP_EXE};
   run.argv.insert(run.argv.end(), args.begin(), args.end());
-  return slam::fault::run_child(run);
+  auto r = slam::fault::run_child(run);
+  // Kept in the test report (--gtest_output=json): the largest child of the case.
+  static std::string test;
+  static double largest = 0;
+  const std::string current = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  if (current != test) test = current, largest = 0;
+  largest = std::max(largest, r.peak_rss_mib);
+  ::testing::Test::RecordProperty("peak_rss_mib", std::to_string(static_cast<int>(std::lround(largest))));
+  return r;
 }
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
@@ -302,10 +310,12 @@ TEST_P(FaultFullDisk, NoFileIsCommittedTruncated) {
     EXPECT_EQ(r.exit_code, 0) << slam::fault::describe(r) << "\n" << r.output;
   } else {
     EXPECT_EQ(r.exit_code, 1) << slam::fault::describe(r) << "\n" << r.output;
-    const std::regex named("slam_app: error: " + regex_escape(out_) + "/[^:]+: cannot write output: File too large");
+    // Named where it was going (not the staging folder it was written in).
+    const std::regex named("slam_app: error: " + regex_escape(out_) + "/[a-z_]+\\.[a-z]+: cannot write output: File too large");
     EXPECT_TRUE(std::regex_search(r.output, named)) << r.output;
+    EXPECT_TRUE(outputs_in(out_).empty()) << "the failed run left files in " << out_;
   }
-  if (fs::exists(out_)) expect_outputs_complete(out_);
+  expect_outputs_complete(out_);
 }
 
 INSTANTIATE_TEST_SUITE_P(LimitKiB, FaultFullDisk, ::testing::Values(4, 12, 64, 1024),
