@@ -17,6 +17,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(ZLIB REQUIRED)
+find_package(fastcdr REQUIRED)
 
 set(IO ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/io)
 set(TEXTURE ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/texture)
@@ -34,14 +35,15 @@ add_library(fuzz_io STATIC
   ${IO}/src/sensor_log.cpp
   ${IO}/src/carmen.cpp
   ${IO}/src/images.cpp
+  ${IO}/src/ros_messages.cpp
   ${TEXTURE}/src/fast_png.cpp
 )
 target_include_directories(fuzz_io PUBLIC ${IO}/include ${TEXTURE}/include)
-target_link_libraries(fuzz_io PUBLIC ${IO_LIBS} PkgConfig::LIBDEFLATE)
+target_link_libraries(fuzz_io PUBLIC ${IO_LIBS} PkgConfig::LIBDEFLATE fastcdr)
 target_compile_options(fuzz_io PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io PUBLIC ${SANITIZE})
 
-foreach(target npy npz carmen png)
+foreach(target npy npz carmen cdr png)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_io)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -80,8 +82,9 @@ add_library(seeds_io STATIC
   ${IO}/src/address_space_cap.cpp
   ${IO}/src/rawlog.cpp
   ${IO}/src/images.cpp
+  ${IO}/src/ros_messages.cpp
 )
 target_include_directories(seeds_io PUBLIC ${IO}/include)
-target_link_libraries(seeds_io PUBLIC ${IO_LIBS})
+target_link_libraries(seeds_io PUBLIC ${IO_LIBS} fastcdr)
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE seeds_io)
