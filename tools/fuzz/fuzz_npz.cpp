@@ -12,17 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_files.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/npz.hpp"
 
 namespace {
-
-void write_raw(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) std::abort();
-  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
-}
 
 void write_zip(const std::string& path, const std::uint8_t* data, std::size_t size, bool deflate) {
   int err = 0;
@@ -49,10 +43,10 @@ void write_zip(const std::string& path, const std::uint8_t* data, std::size_t si
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/slam_fuzz_npz_" + std::to_string(::getpid()) + ".npz";
+  static const std::string path = slam::fuzz::input_file("npz", ".npz");
   if (size == 0) return 0;
   if (data[0] & 1) write_zip(path, data + 1, size - 1, data[0] & 2);
-  else write_raw(path, data + 1, size - 1);
+  else slam::fuzz::write_input(path, data + 1, size - 1);
   try {
     const auto npz = slam::io::NpzFile::read(path);
     for (const auto& key : npz.keys()) {

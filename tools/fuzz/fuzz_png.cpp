@@ -10,24 +10,14 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz_files.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/texture/fast_png.hpp"
 
-namespace {
-
-void write_raw(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) std::abort();
-  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/slam_fuzz_png_" + std::to_string(::getpid()) + ".png";
-  write_raw(path, data, size);
+  static const std::string path = slam::fuzz::input_file("png", ".png");
+  slam::fuzz::write_input(path, data, size);
   slam::io::DepthImage16 depth;
   slam::io::ColorImage color;
   const bool fast_depth = slam::texture::fast_read_depth_png(path, depth);

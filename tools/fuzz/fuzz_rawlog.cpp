@@ -10,15 +10,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz_files.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/rawlog.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/slam_fuzz_rawlog_" + std::to_string(::getpid()) + ".rawlog";
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) std::abort();
-  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
+  static const std::string path = slam::fuzz::input_file("rawlog", ".rawlog");
+  slam::fuzz::write_input(path, data, size);
   try {
     const auto log = slam::io::load_rawlog(path);
     if (log.scans.empty()) std::abort();

@@ -28,8 +28,8 @@ void write_mat(const std::string& path, const cv::Mat& m) {
 }
 
 // OpenCV sizes its buffer from the PNG header before it reads any data, so
-// a corrupt header can ask for gigabytes. Deflate expands at most 1032:1:
-// a header declaring more pixels than the file can hold is refused first.
+// a corrupt header can ask for gigabytes: a header declaring more pixels than
+// the file can hold at deflate's best ratio is refused first.
 void check_png_header(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return;
@@ -46,7 +46,7 @@ void check_png_header(const std::string& path) {
   const std::uint64_t w = be32(16), rows = be32(20), depth = h[24], color = h[25];
   const std::uint64_t channels = color == 0 ? 1 : color == 2 ? 3 : color == 3 ? 1 : color == 4 ? 2 : 4;
   const std::uint64_t decoded = rows * (1 + (w * channels * depth + 7) / 8);
-  if (decoded > 1032 * static_cast<std::uint64_t>(std::max(file_size, 0L)) + 4096)
+  if (decoded > kMaxDeflateRatio * static_cast<std::uint64_t>(std::max(file_size, 0L)) + 4096)
     fail(path, "corrupt PNG: its header declares " + std::to_string(w) + " x " + std::to_string(rows) +
                    " pixels, more than its " + std::to_string(file_size) + " bytes can hold");
 }

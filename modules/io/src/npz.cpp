@@ -13,8 +13,6 @@
 namespace slam::io {
 namespace {
 
-constexpr std::uint64_t kMaxInflateRatio = 1032;
-
 struct ZipCloser {
   void operator()(zip_t* z) const { zip_discard(z); }
 };
@@ -49,11 +47,11 @@ NpzFile NpzFile::read(const std::string& path) {
       fail(path, "cannot read entry " + std::to_string(i) + " of the archive");
     std::string name = st.name;
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) name.resize(name.size() - 4);
-    // A zip bomb, or a corrupt directory: deflate cannot expand data more
-    // than 1032:1, so a larger declared size is a lie and must not size a buffer.
-    if (st.size > kMaxInflateRatio * st.comp_size + 64)
+    // A zip bomb, or a corrupt directory: a declared size beyond deflate's
+    // reach is a lie and must not size a buffer.
+    if (st.size > kMaxDeflateRatio * st.comp_size + 64)
       fail(path, "entry '" + name + "' declares " + std::to_string(st.size) + " bytes from " +
-                     std::to_string(st.comp_size) + " compressed (more than " + std::to_string(kMaxInflateRatio) +
+                     std::to_string(st.comp_size) + " compressed (more than " + std::to_string(kMaxDeflateRatio) +
                      ":1): corrupt archive");
     zip_file_t* f = zip_fopen_index(z.get(), static_cast<zip_uint64_t>(i), 0);
     if (!f) fail(path, "cannot open entry '" + name + "': " + zip_strerror(z.get()));

@@ -10,6 +10,8 @@
 #include <memory>
 #include <vector>
 
+#include "slam/io/error.hpp"
+
 namespace slam::texture {
 namespace {
 
@@ -133,9 +135,9 @@ bool decode(const std::string& path, int want_depth, int want_color, int channel
   }
   const std::size_t bpp = static_cast<std::size_t>(channels) * (want_depth / 8);
   const std::size_t row = bpp * w;
-  // Deflate expands at most 1032:1: a header declaring more pixels than its
-  // data can hold is corrupt, and must not size the buffer.
-  if ((row + 1) * h > 1032 * b.idat.size() + 1024) return false;
+  // A header declaring more pixels than its data can inflate to is corrupt,
+  // and must not size the buffer.
+  if ((row + 1) * h > io::kMaxDeflateRatio * b.idat.size() + 1024) return false;
   b.raw.resize((row + 1) * h);
   if (libdeflate_zlib_decompress(b.inflater.get(), b.idat.data(), b.idat.size(), b.raw.data(), b.raw.size(),
                                  nullptr) != LIBDEFLATE_SUCCESS)

@@ -15,4 +15,9 @@ class InputError : public std::runtime_error {
 /// Builds "<file>: <detail>" messages consistently.
 [[noreturn]] void fail(const std::string& file, const std::string& detail);
 
+/// Deflate (zip entries, PNG data) expands its input at most 1032:1, so a
+/// container declaring more decoded bytes than that over its compressed ones
+/// is corrupt (or a bomb): readers refuse it before sizing any buffer by it.
+constexpr unsigned long long kMaxDeflateRatio = 1032;
+
 }  // namespace slam::io
