@@ -184,7 +184,8 @@ std::size_t limit_speed(std::vector<TimedPose>& tr, double max_speed, double* ma
       ++replaced;
       fastest = std::max(fastest, speed);
       tr[i].pose = tr[i - 1].pose;
-    } else {
+    } else if (replaced > 0) {
+      // Poses before the first replaced step stay bit for bit as they came.
       tr[i].pose = tr[i - 1].pose + step;
     }
   }

@@ -205,6 +205,17 @@ TEST(WheelOdometry, LimitSpeedDropsJumpsAndReintegrates) {
   EXPECT_GT(fastest, 1e6);
   EXPECT_NEAR(tr[6].pose.x(), 0.25, 1e-9);  // the jump became no motion
   EXPECT_NEAR(tr[10].pose.x(), 0.45, 1e-9);  // the steps after it kept their motion
+  // Nothing too fast: every pose stays bit for bit (the filter is chaotic:
+  // a rounding difference in its input changes the whole run).
+  std::vector<odometry::TimedPose> calm;
+  for (int i = 0; i <= 50; ++i) calm.push_back({0.1 * i, {std::sqrt(0.3 * i), std::cbrt(0.7 * i), 0.01 * i}});
+  const auto copy = calm;
+  EXPECT_EQ(odometry::limit_speed(calm, 10.0), 0u);
+  for (std::size_t i = 0; i < calm.size(); ++i) {
+    EXPECT_EQ(calm[i].pose.x(), copy[i].pose.x());
+    EXPECT_EQ(calm[i].pose.y(), copy[i].pose.y());
+    EXPECT_EQ(calm[i].pose.phi(), copy[i].pose.phi());
+  }
   // Equal stamps cannot judge a speed: nothing changes.
   std::vector<odometry::TimedPose> same = {{5.0, {0, 0, 0}}, {5.0, {100, 0, 0}}, {5.0, {200, 0, 0}}};
   EXPECT_EQ(odometry::limit_speed(same, 10.0), 0u);
