@@ -208,7 +208,7 @@ TEST(WheelOdometry, LimitSpeedDropsJumpsAndReintegrates) {
   // Nothing too fast: every pose stays bit for bit (the filter is chaotic:
   // a rounding difference in its input changes the whole run).
   std::vector<odometry::TimedPose> calm;
-  for (int i = 0; i <= 50; ++i) calm.push_back({0.1 * i, {std::sqrt(0.3 * i), std::cbrt(0.7 * i), 0.01 * i}});
+  for (int i = 0; i <= 50; ++i) calm.push_back({0.1 * i, {std::sqrt(0.03 * i), std::cbrt(0.07 * i), 0.01 * i}});
   const auto copy = calm;
   EXPECT_EQ(odometry::limit_speed(calm, 10.0), 0u);
   for (std::size_t i = 0; i < calm.size(); ++i) {
