@@ -1,11 +1,17 @@
 #include "slam_stage.hpp"
 
-#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/io/CMemoryStream.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <iostream>
 
 #include "json.hpp"
@@ -72,15 +78,14 @@ io::ColorImage grey_map(const rbpf::GridMap& map, const io::GeoRef& g) {
   return img;
 }
 
+// Serialised in memory and written by io::write_gzip_file, which checks every
+// write and the close (MRPT's gzip file stream does not check the close).
 void write_gridmap(const std::string& path, const rbpf::GridMap& map) {
-  io::AtomicFile file(path);
-  {
-    mrpt::io::CFileGZOutputStream out(file.temp_path());
-    if (!out.fileOpenCorrectly()) io::fail(path, "cannot open for writing");
-    const auto grid = map.to_mrpt();
-    mrpt::serialization::archiveFrom(out) << grid;
-  }
-  file.commit();
+  mrpt::io::CMemoryStream buffer;
+  const auto grid = map.to_mrpt();
+  mrpt::serialization::archiveFrom(buffer) << grid;
+  io::write_gzip_file(path, std::string_view(static_cast<const char*>(buffer.getRawBufferData()),
+                                             static_cast<std::size_t>(buffer.getTotalBytesCount())));
 }
 
 void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSlam& slam,
@@ -94,6 +99,64 @@ void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSl
   io::draw_points(img, g, cloud, {0, 170, 0}, 1);
   fs::create_directories(dir + "snapshots");
   io::write_color_png(dir + "snapshots/snapshot_" + std::to_string(scan) + ".png", img);
+}
+
+std::string gib(double bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return buf;
+}
+
+// Physical memory, or the address-space limit if lower.
+double available_memory() {
+  double bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  rlimit as{};
+  if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(as.rlim_cur));
+  return bytes;
+}
+
+// Options no machine here can run (a billion particles, a micrometre grid)
+// are refused before anything is allocated, naming the key to change. The
+// map spans at least the odometry and the beam end points seen from it.
+void check_memory(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+                  const std::vector<odometry::TimedPose>& odometry) {
+  double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  auto add = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  for (std::size_t i = 0; i < odometry.size() && i < log.scans.size(); ++i) {
+    const auto& p = odometry[i].pose;
+    add(p.x(), p.y());
+    const auto& s = *log.scans[i];
+    const std::size_t n = s.getScanSize();
+    const mrpt::poses::CPose3D sensor = mrpt::poses::CPose3D(p) + s.sensorPose;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = s.getScanRange(k);
+      if (!s.getScanRangeValidity(k) || !(r > fo.map.min_range) || !(r < fo.map.max_range)) continue;
+      const double a = n > 1 ? -0.5 * s.aperture + s.aperture * double(k) / double(n - 1) : 0.0;
+      const double b = sensor.yaw() + (s.rightToLeft ? a : -a);
+      add(sensor.x() + r * std::cos(b), sensor.y() + r * std::sin(b));
+    }
+  }
+  if (x0 > x1) return;
+  const double w = x1 - x0, h = y1 - y0;
+  const double need = rbpf::RbpfSlam::memory_lower_bound(fo, w, h), have = available_memory();
+  if (need <= have) return;
+  const double particles_alone = rbpf::RbpfSlam::memory_lower_bound(fo, 0, 0);
+  char area[96];
+  std::snprintf(area, sizeof area, "%.0f x %.0f m", w, h);
+  if (particles_alone > have / 2)
+    throw std::runtime_error("[slam] particles = " + std::to_string(fo.particles) + ": the filter needs at least " +
+                             gib(need) + ", more than the " + gib(have) + " available; lower [slam] particles");
+  char res[32];
+  std::snprintf(res, sizeof res, "%g", fo.map.resolution);
+  throw std::runtime_error("[slam] resolution = " + std::string(res) + " m: maps of the " + area +
+                           " the scans cover need at least " + gib(need) + " for " + std::to_string(fo.particles) +
+                           " particles, more than the " + gib(have) +
+                           " available; raise [slam] resolution (or check the odometry)");
 }
 
 }  // namespace
@@ -168,6 +231,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   SlamStageResult result;
   rbpf::RbpfOptions fo = o.filter;
   fo.seed = static_cast<unsigned long long>(o.seed);
+  check_memory(fo, log, odometry_at_scans);
   rbpf::RbpfSlam slam(fo, noise);
   const std::string dir = dir_in + "/";
   fs::create_directories(dir);
@@ -191,11 +255,12 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   }
   progress.finish();
   result.trajectory = slam.best_trajectory();
+  if (result.trajectory.empty() && g_stop_requested) throw Interrupted("interrupted before the first scan");
   if (result.trajectory.empty()) io::fail(log.source, "no scans were processed by the SLAM stage");
 
   // Outputs.
   const auto& map = slam.best_map();
-  result.map_geo = write_map_outputs(dir, map, dead_reckoning, result.trajectory, &result.map_cells);
+  result.map_geo = write_map_outputs(dir_in, map, dead_reckoning, result.trajectory, &result.map_cells);
   const auto& g = result.map_geo;
   io::write_tum(dir + "trajectory_online.tum", to_tum(slam.online_trajectory()),
                 "online SLAM estimate (" + fo.online_estimate + " particle as known at each stamp)");
