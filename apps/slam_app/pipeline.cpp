@@ -15,6 +15,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
+#include "slam/odometry/scan_odometry.hpp"
 #include "slam/rbpf/map_update.hpp"
 #include "texture_stage.hpp"
 
@@ -60,27 +61,6 @@ io::SensorLog load_log(const AppConfig& c) {
     return io::load_carmen(o);
   }
   return io::load_rawlog(c.input.path);
-}
-
-// The odometry pose at each scan: from the platform's ODOM reports
-// interpolated at the scan stamp (they can lead the pose stored with the
-// scan, as in the derived FR079 and ACES logs), or the pose stored with it.
-std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing) {
-  std::size_t repaired = 0;
-  const auto reports = odometry::from_odometry_observations(log, repair_reversing, &repaired);
-  if (repaired > 0)
-    log.warnings.push_back(log.source + ": " + std::to_string(repaired) +
-                           " odometry increments moved forward while the velocity was negative; reversed them");
-  std::vector<odometry::TimedPose> out;
-  out.reserve(log.scans.size());
-  const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
-  if (!use_reports && log.scan_odometry.empty())
-    io::fail(log.source, "no odometry: the log has neither odometry reports nor poses with its scans");
-  for (std::size_t i = 0; i < log.scans.size(); ++i) {
-    const double t = io::to_seconds(log.scans[i]->timestamp);
-    out.push_back({t, use_reports ? odometry::interpolate(reports, t) : log.scan_odometry[i]});
-  }
-  return out;
 }
 
 // Drops everything stamped later than max_seconds after the first sample.
@@ -140,7 +120,7 @@ void Pipeline::run() {
     }
   } else {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
-    dead_reckoning = odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
+    dead_reckoning = odometry::odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }

@@ -1,18 +1,24 @@
-# Pose-graph refinement of a lidar trajectory (keyframes, scan matching,
-# loop closures, MRPT SPA Levenberg-Marquardt).
+# Pose-graph refinement of a lidar trajectory, split as Cartographer's is:
+# keyframes and submaps, the constraint builder (sequential matches and loop
+# closures), the optimiser (MRPT SPA Levenberg-Marquardt with outlier
+# rejection) and the pass that places the scans between keyframes.
 find_package(mrpt-graphslam REQUIRED)
 
 add_library(slam_pose_graph
   src/likelihood_grid.cpp
   src/scan_matcher.cpp
+  src/keyframes.cpp
+  src/motion_prediction.cpp
+  src/submaps.cpp
+  src/constraint_builder.cpp
+  src/optimizer.cpp
+  src/non_keyframe_pass.cpp
   src/refine.cpp
 )
 add_library(slam::pose_graph ALIAS slam_pose_graph)
 target_include_directories(slam_pose_graph PUBLIC include)
 target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE mrpt::graphslam Eigen3::Eigen Threads::Threads)
 slam_warnings(slam_pose_graph)
-
-add_subdirectory(${PROJECT_SOURCE_DIR}/tools/bench_refine ${CMAKE_BINARY_DIR}/tools/bench_refine)
 
 slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph)
 # The scan matcher's header is internal (src/); its test sits beside it.

@@ -10,6 +10,8 @@
 //   --odom interp   odometry interpolated from the ODOM lines at each scan
 //                   stamp (default; fits the scans better where the FLASER
 //                   pose lags);  flaser: the pose stored with each scan.
+//                   Reversing repaired as slam_app's [carmen] repair_reversing;
+//                   the odometry also predicts and pulls the matches, as in slam_app.
 //   --set           overrides a RefineOptions field (names as in refine.hpp).
 #include <cstdlib>
 #include <functional>
@@ -22,7 +24,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/odometry/wheel_odometry.hpp"
+#include "slam/odometry/scan_odometry.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace {
@@ -119,20 +121,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto log = slam::io::load_carmen(carmen);
-    const auto traj = slam::odometry::from_odometry_observations(log);
+    auto log = slam::io::load_carmen(carmen);
+    // The same odometry as slam_app with config/carmen.ini ([carmen] odometry, repair_reversing).
+    const auto odometry = slam::odometry::odometry_at_scans(log, odom == "interp", true);
+    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
     std::vector<mrpt::poses::CPose2D> poses;
-    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans;
+    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
     std::vector<double> stamps;
-    for (std::size_t i = 0; i < log.scans.size(); ++i) {
-      const double t = slam::io::to_seconds(log.scans[i]->timestamp);
-      stamps.push_back(t);
-      scans.push_back(log.scans[i]);
-      poses.push_back(odom == "interp" && !traj.empty() ? slam::odometry::interpolate(traj, t) : log.scan_odometry.at(i));
-    }
+    for (const auto& p : odometry) stamps.push_back(p.t), poses.push_back(p.pose);
     if (!init_out.empty()) write(init_out, stamps, poses);
     slam::pose_graph::RefineStats st;
-    const auto refined = slam::pose_graph::refine_trajectory(poses, scans, ro, &st);
+    const auto refined = slam::pose_graph::refine_trajectory(poses, scans, ro, &st, poses, stamps);
     write(out, stamps, refined);
     if (!map_out.empty()) write_map(map_out, refined, scans, 0.1);
     std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges

@@ -1,0 +1,18 @@
+#pragma once
+#include <vector>
+
+#include "slam/io/sensor_log.hpp"
+#include "slam/odometry/wheel_odometry.hpp"
+
+namespace slam::odometry {
+
+/// The odometry pose at each scan of a log without wheel encoders (CARMEN,
+/// rawlog): the platform's odometry reports interpolated at the scan stamp
+/// when `prefer_reports` (they can lead the pose stored with the scan, as in
+/// the derived FR079 and ACES logs) or when the scans carry no pose, else the
+/// pose stored with each scan. `repair_reversing` as in
+/// from_odometry_observations; repairs are reported in log.warnings.
+/// Throws io::InputError when the log has no odometry at all.
+std::vector<TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing);
+
+}  // namespace slam::odometry

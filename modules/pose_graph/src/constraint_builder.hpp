@@ -1,0 +1,39 @@
+#pragma once
+#include <vector>
+
+#include "graph.hpp"
+#include "motion_prediction.hpp"
+#include "submaps.hpp"
+#include "slam/pose_graph/refine.hpp"
+
+namespace slam::pose_graph {
+
+/// Finds the graph's constraints by scan matching: the sequential one that
+/// places each new keyframe against the local map of the keyframes before
+/// it, and loop closures against old submaps.
+class ConstraintBuilder {
+ public:
+  ConstraintBuilder(const RefineOptions& o, const MotionPrediction& prediction, RefineStats& stats)
+      : o_(o), prediction_(prediction), st_(stats) {}
+
+  /// Places keyframe k (k >= 1) after keyframe k-1: appends its pose, path
+  /// length and the edge between them (odometry-weak when the match fails).
+  void add_sequential(Graph& graph, int k) const;
+
+  /// Tries the nearest old submaps for keyframe k; adds the closures that
+  /// are confirmed. True when one was added.
+  bool add_loop_closures(Graph& graph, Submaps& submaps, int k);
+
+ private:
+  /// A closure joins the graph once another one, from a different recent
+  /// keyframe, predicts the same pose for it (through the sequential motion in
+  /// between): one good-looking match alone is too often a look-alike place.
+  bool confirm(Graph& graph, const Edge& closure);
+
+  const RefineOptions& o_;
+  const MotionPrediction& prediction_;
+  RefineStats& st_;
+  std::vector<Edge> candidates_;  // recent closures that passed the match checks
+};
+
+}  // namespace slam::pose_graph
