@@ -58,6 +58,7 @@ endfunction()
 
 add_subdirectory(modules/io)
 add_subdirectory(modules/odometry)
+add_subdirectory(modules/scan_matching)
 add_subdirectory(modules/rbpf_slam)
 add_subdirectory(modules/pose_graph)
 add_subdirectory(modules/texture)

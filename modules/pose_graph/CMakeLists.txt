@@ -5,8 +5,6 @@
 find_package(mrpt-graphslam REQUIRED)
 
 add_library(slam_pose_graph
-  src/likelihood_grid.cpp
-  src/scan_matcher.cpp
   src/keyframes.cpp
   src/motion_prediction.cpp
   src/submaps.cpp
@@ -17,9 +15,7 @@ add_library(slam_pose_graph
 )
 add_library(slam::pose_graph ALIAS slam_pose_graph)
 target_include_directories(slam_pose_graph PUBLIC include)
-target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE mrpt::graphslam Eigen3::Eigen Threads::Threads)
+target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE slam::scan_matching mrpt::graphslam Threads::Threads)
 slam_warnings(slam_pose_graph)
 
 slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph)
-# The scan matcher's header is internal (src/); its test sits beside it.
-slam_test(pose_graph_scan_matcher_test SOURCES src/scan_matcher_test.cpp LIBS slam::pose_graph)

@@ -4,11 +4,13 @@
 
 #include "keyframes.hpp"
 #include "parallel.hpp"
-#include "scan_matcher.hpp"
+#include "slam/scan_matching/branch_and_bound.hpp"
 
 namespace slam::pose_graph {
 
 using mrpt::poses::CPose2D;
+using scan_matching::correlative_search;
+using scan_matching::refine_pose;
 
 void ConstraintBuilder::add_sequential(Graph& graph, int k) const {
   const auto& kf = graph.keyframes;
@@ -21,17 +23,18 @@ void ConstraintBuilder::add_sequential(Graph& graph, int k) const {
   for (int j = std::max(0, k - o_.local_map_keyframes); j < k; ++j) append_transformed(kf[j].map_points, est[j], pts);
   // Only the part of the map the scan can reach within the window (speed).
   const auto box = reach(kf[k].match_points, guess, o_.local_linear_window + 1.0);
-  const auto pyramid = build_pyramid(LikelihoodGrid(pts, o_.grid_resolution, o_.grid_sigma, box.data()), 3);
-  SearchOptions so;
-  so.linear_window = o_.local_linear_window, so.angular_window = o_.local_angular_window;
+  const auto pyramid =
+      scan_matching::build_pyramid(LikelihoodGrid(pts, o_.grid_resolution, o_.grid_sigma, &box), 3);
+  scan_matching::SearchWindow so;
+  so.linear = o_.local_linear_window, so.angular = o_.local_angular_window;
   so.angular_step = o_.local_angular_step;
   so.prior_linear_sigma = o_.local_prior_linear_sigma, so.prior_angular_sigma = o_.local_prior_angular_sigma;
   // Where the odometry is trusted, a look-alike stretch of corridor half a
   // metre away must not win on a marginally better score.
   if (from_odometry) so.prior_linear_sigma = o_.local_prior_linear_sigma_odometry;
-  const MatchResult coarse = correlative_search(pyramid, kf[k].match_points, guess, so);
-  const MatchPrior prior = prediction_.prior(guess, from_odometry);
-  const MatchResult fine = refine_match(pyramid[0], kf[k].match_points, coarse.pose, &prior);
+  const auto& points = kf[k].match_points;
+  const auto coarse = correlative_search(pyramid, points, guess, so);
+  const auto fine = refine_pose(pyramid[0], points, coarse.pose, prediction_.prior(guess, from_odometry, points.size()), {});
   const bool ok = fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution;
   const CPose2D pose = ok ? fine.pose : guess;
   est.push_back(pose);
@@ -50,18 +53,18 @@ bool ConstraintBuilder::add_loop_closures(Graph& graph, Submaps& submaps, int k)
   submaps.ensure_pyramids(ids);
   const auto& est = graph.poses;
   const auto& points = graph.keyframes[k].match_points;
-  std::vector<MatchResult> res(ids.size());
+  std::vector<scan_matching::Refinement> res(ids.size());
   parallel_for(ids.size(), o_.threads, [&](std::size_t i) {
     const Submap& m = submaps[ids[i]];
-    SearchOptions so;
+    scan_matching::SearchWindow so;
     // The estimate cannot have drifted more than the path since the anchor allows.
-    so.linear_window = std::min(o_.loop_linear_window,
+    so.linear = std::min(o_.loop_linear_window,
                                 o_.loop_gate_xy + o_.loop_gate_per_m * (graph.travel[k] - graph.travel[m.first]));
-    so.angular_window = o_.loop_angular_window;
+    so.angular = o_.loop_angular_window;
     so.angular_step = o_.loop_angular_step;
     const CPose2D guess = est[k] - est[m.first];
-    const MatchResult coarse = correlative_search(*m.pyramid, points, guess, so);
-    res[i] = refine_match((*m.pyramid)[0], points, coarse.pose);
+    const auto coarse = correlative_search(*m.pyramid, points, guess, so);
+    res[i] = refine_pose((*m.pyramid)[0], points, coarse.pose, {}, {});
     if ((res[i].pose - coarse.pose).norm() > 2 * o_.grid_resolution) res[i].score = 0;
   });
   st_.loop_closures_tested += ids.size();

@@ -4,9 +4,11 @@
 #include <cstddef>
 #include <vector>
 
-#include "likelihood_grid.hpp"
+#include "slam/scan_matching/point.hpp"
 
 namespace slam::pose_graph {
+
+using scan_matching::Point2;
 
 /// A scan chosen as a graph node, with its points in the robot frame.
 struct Keyframe {

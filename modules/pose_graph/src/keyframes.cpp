@@ -2,37 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <unordered_set>
+
+#include "slam/scan_matching/scan_points.hpp"
 
 namespace slam::pose_graph {
 
 using mrpt::poses::CPose2D;
 
-std::vector<Point2> scan_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o) {
-  std::vector<Point2> out;
-  const CPose2D mount(scan.sensorPose.x(), scan.sensorPose.y(), scan.sensorPose.yaw());
-  const double max_r = std::min(o.max_range, static_cast<double>(scan.maxRange) - 1e-3);
-  for (std::size_t i = 0; i < scan.getScanSize(); ++i) {
-    if (!scan.getScanRangeValidity(i)) continue;
-    const double r = scan.getScanRange(i);
-    if (!(r >= o.min_range && r <= max_r)) continue;
-    const double a = scan.getScanAngle(i);
-    const auto p = mount + mrpt::math::TPoint2D(r * std::cos(a), r * std::sin(a));
-    out.push_back({p.x, p.y});
-  }
-  return out;
-}
-
-std::vector<Point2> voxel_filter(const std::vector<Point2>& pts, double voxel) {
-  std::unordered_set<std::uint64_t> seen;
-  std::vector<Point2> out;
-  for (const auto& p : pts) {
-    const auto ix = static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p.x / voxel)));
-    const auto iy = static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p.y / voxel)));
-    if (seen.insert((std::uint64_t{ix} << 32) | iy).second) out.push_back(p);
-  }
-  return out;
+std::vector<Point2> thinned_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o,
+                                   double voxel) {
+  return scan_matching::voxel_filter(scan_matching::scan_points(scan, {o.min_range, o.max_range}), voxel);
 }
 
 std::array<double, 4> reach(const std::vector<Point2>& pts, const CPose2D& pose, double margin) {
@@ -61,12 +40,12 @@ std::vector<Keyframe> select_keyframes(const std::vector<CPose2D>& poses, const 
       const CPose2D d = poses[i] - kf.back().init;
       if (d.norm() < o.keyframe_distance && std::abs(d.phi()) < o.keyframe_angle) continue;
     }
-    auto pts = scan_points(*scans[i], o);
+    const auto pts = scan_matching::scan_points(*scans[i], {o.min_range, o.max_range});
     if (pts.size() < 10) continue;
     Keyframe f;
     f.scan = i, f.init = poses[i];
-    f.map_points = voxel_filter(pts, o.grid_resolution);
-    f.match_points = voxel_filter(pts, o.match_voxel);
+    f.map_points = scan_matching::voxel_filter(pts, o.grid_resolution);
+    f.match_points = scan_matching::voxel_filter(pts, o.match_voxel);
     kf.push_back(std::move(f));
   }
   return kf;

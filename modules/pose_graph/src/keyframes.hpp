@@ -12,11 +12,9 @@ namespace slam::pose_graph {
 
 using ScanList = std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>;
 
-/// Valid beams as points in the robot frame (laser mount applied).
-std::vector<Point2> scan_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o);
-
-/// Keeps the first point of each voxel (scan order), so the result is deterministic.
-std::vector<Point2> voxel_filter(const std::vector<Point2>& pts, double voxel);
+/// The scan's hits within [min_range, max_range], robot frame, thinned to `voxel`.
+std::vector<Point2> thinned_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o,
+                                   double voxel);
 
 /// Bounding box {xmin, ymin, xmax, ymax} of points seen from `pose`, grown by `margin`.
 std::array<double, 4> reach(const std::vector<Point2>& pts, const mrpt::poses::CPose2D& pose, double margin);

@@ -36,10 +36,13 @@ bool MotionPrediction::regular_stamp(std::size_t i) const {
   return (i == 0 || t[i] - t[i - 1] >= min_gap) && (i + 1 == t.size() || t[i + 1] - t[i] >= min_gap);
 }
 
-MatchPrior MotionPrediction::prior(const CPose2D& guess, bool from_odometry) const {
-  MatchPrior p;
+scan_matching::PosePrior MotionPrediction::prior(const CPose2D& guess, bool from_odometry, std::size_t n) const {
+  scan_matching::PosePrior p;
   p.pose = guess;
-  if (from_odometry) p.translation_weight = o_.local_translation_weight, p.rotation_weight = o_.local_rotation_weight;
+  if (!from_odometry) return p;
+  // (w d)^2 against the mean of n squared residuals is n w^2 d^2 against their sum.
+  const double wt = o_.local_translation_weight, wr = o_.local_rotation_weight, k = static_cast<double>(n);
+  p.information_xy = k * wt * wt, p.information_phi = k * wr * wr;
   return p;
 }
 

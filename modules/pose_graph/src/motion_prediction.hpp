@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "scan_matcher.hpp"
+#include "slam/scan_matching/refiner.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace slam::pose_graph {
@@ -24,9 +24,11 @@ class MotionPrediction {
   /// `from_odometry`: the odometry made it and both stamps are regular.
   mrpt::poses::CPose2D motion(std::size_t a, std::size_t b, bool* from_odometry = nullptr) const;
 
-  /// The pull towards a predicted pose, where the odometry made it (the
-  /// filter's own increments are no more precise than the scan match).
-  MatchPrior prior(const mrpt::poses::CPose2D& guess, bool from_odometry) const;
+  /// The pull towards a predicted pose of a match of n points, where the
+  /// odometry made it (the filter's own increments are no more precise than
+  /// the scan match): local_translation_weight and local_rotation_weight
+  /// act against the mean squared point residual, as Cartographer's do.
+  scan_matching::PosePrior prior(const mrpt::poses::CPose2D& guess, bool from_odometry, std::size_t n) const;
 
  private:
   /// A stamp that bunches up with its neighbours' (logger buffering) says

@@ -4,25 +4,26 @@
 #include <utility>
 
 #include "parallel.hpp"
-#include "scan_matcher.hpp"
+#include "slam/scan_matching/branch_and_bound.hpp"
 
 namespace slam::pose_graph {
 namespace {
 
 using mrpt::poses::CPose2D;
+using scan_matching::LikelihoodGrid;
 
 /// Scan i matched against `grid` from each guess; the best good fit replaces out_i.
 void match_scan(const std::vector<LikelihoodGrid>& grid, const std::vector<Point2>& match,
                 const std::vector<std::pair<CPose2D, bool>>& guesses, const MotionPrediction& prediction,
                 const RefineOptions& o, CPose2D& out_i) {
-  SearchOptions so;
-  so.linear_window = 2 * o.grid_resolution, so.angular_window = 3 * o.local_angular_step;
+  scan_matching::SearchWindow so;
+  so.linear = 2 * o.grid_resolution, so.angular = 3 * o.local_angular_step;
   so.angular_step = o.local_angular_step;
   double best = -1;
   for (const auto& [guess, from_odometry] : guesses) {
-    const MatchResult coarse = correlative_search(grid, match, guess, so);
-    const MatchPrior prior = prediction.prior(guess, from_odometry);
-    const MatchResult fine = refine_match(grid[0], match, coarse.pose, &prior);
+    const auto coarse = scan_matching::correlative_search(grid, match, guess, so);
+    const auto fine =
+        scan_matching::refine_pose(grid[0], match, coarse.pose, prediction.prior(guess, from_odometry, match.size()), {});
     if (fine.score >= o.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o.grid_resolution &&
         fine.score > best)
       out_i = fine.pose, best = fine.score;
@@ -41,7 +42,7 @@ void match_members(const Graph& graph, int k, const std::vector<std::size_t>& me
     append_transformed(kf[j].map_points, est[j], pts);
   const std::vector<LikelihoodGrid> grid{LikelihoodGrid(pts, o.grid_resolution, o.grid_sigma)};
   for (std::size_t i : members) {
-    const auto match = voxel_filter(scan_points(*scans[i], o), o.match_voxel);
+    const auto match = thinned_points(*scans[i], o, o.match_voxel);
     if (match.size() < 10) continue;
     // Odometry can be wrong for single scans (stamps out of order): the
     // scan is also tried where the next keyframe, and the interpolation

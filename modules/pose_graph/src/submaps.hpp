@@ -4,10 +4,12 @@
 #include <vector>
 
 #include "graph.hpp"
-#include "likelihood_grid.hpp"
+#include "slam/scan_matching/likelihood_grid.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace slam::pose_graph {
+
+using scan_matching::LikelihoodGrid;
 
 /// A frozen run of keyframes for loop closure, in the frame of its first keyframe.
 struct Submap {

@@ -88,38 +88,9 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
   const double sigma_xy = std::max({noise_.xy_min, noise_.xy_per_m * dist + noise_.xy_per_rad * rot, res / 4});
   const double sigma_th = std::max({noise_.theta_min, noise_.theta_per_rad * rot + noise_.theta_per_m * dist, 1e-3});
 
-  // Scan-matched proposal and weights, one independent random stream per particle.
   auto t0 = Clock::now();
-  const auto& points = scan.match_points;
-  evaluations_.assign(particles_.size(), 0);
-  parallel_for(particles_.size(), threads_, [&](std::size_t i) {
-    Particle& p = particles_[i];
-    std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
-    const GridMap& map = options_.single_map ? shared_map_ : p.map;
-    if (points.empty()) return;  // nothing to match: odometry only
-    if (options_.improved_proposal) {
-      // The proposal uses the full likelihood; only the weights are tempered.
-      const MatchResult m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0);
-      p.pose = ScanMatcher::sample(m, rng);
-      p.log_weight += m.log_normalizer / options_.temperature;
-      evaluations_[i] = m.evaluations;
-    } else {
-      // Source report: noisy prediction, then the best offset of the correlation grid, weighted by its score.
-      std::normal_distribution<double> n01(0.0, 1.0);
-      const mrpt::poses::CPose2D noisy(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
-                                       p.pose.phi() + sigma_th * n01(rng));
-      const MatchResult m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0);
-      p.pose = m.best;
-      p.log_weight += m.best_log_likelihood / options_.temperature;
-      evaluations_[i] = m.evaluations;
-    }
-  });
+  propose(scan.match_points, sigma_xy, sigma_th, update_index);
   stats_.seconds.match += since(t0);
-  if (!points.empty()) {
-    stats_.matches += particles_.size();
-    stats_.match_points += points.size();
-    for (int e : evaluations_) stats_.refine_evaluations += static_cast<std::size_t>(e);
-  }
 
   t0 = Clock::now();
   std::vector<double> logw(particles_.size());
@@ -133,20 +104,64 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
 
   t0 = Clock::now();
   if (particles_.size() > 1 && ess < options_.resample_threshold * static_cast<double>(particles_.size())) {
-    std::mt19937_64 rng(stream_seed(options_.seed, update_index, ~0ULL));
-    const auto parents = resample(w, particles_.size(), resampling_method(options_.resampling), rng);
-    std::vector<Particle> next;
-    next.reserve(parents.size());
-    for (std::size_t k : parents) {
-      next.push_back(particles_[k]);  // copies the tile-pointer table only
-      next.back().log_weight = 0;
-    }
-    particles_ = std::move(next);
+    resample_particles(w, update_index);
     stats_.resample_scans.push_back(scan_index);
   }
   stats_.seconds.resample += since(t0);
 
   t0 = Clock::now();
+  integrate(scan, scan_index);
+  stats_.seconds.map_update += since(t0);
+  odometry_at_update_ = odometry_.back();
+  ++stats_.updates;
+}
+
+void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, double sigma_th,
+                       std::uint64_t update_index) {
+  // Scan-matched proposal and weights, one independent random stream per particle.
+  evaluations_.assign(particles_.size(), 0);
+  parallel_for(particles_.size(), threads_, [&](std::size_t i) {
+    Particle& p = particles_[i];
+    std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
+    const GridMap& map = options_.single_map ? shared_map_ : p.map;
+    if (points.empty()) return;  // nothing to match: odometry only
+    if (options_.improved_proposal) {
+      // The proposal uses the full likelihood; only the weights are tempered.
+      const Proposal m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0);
+      p.pose = ProposalMatcher::sample(m, rng);
+      p.log_weight += m.log_normalizer / options_.temperature;
+      evaluations_[i] = m.evaluations;
+    } else {
+      // Source report: noisy prediction, then the best offset of the correlation grid, weighted by its score.
+      std::normal_distribution<double> n01(0.0, 1.0);
+      const mrpt::poses::CPose2D noisy(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
+                                       p.pose.phi() + sigma_th * n01(rng));
+      const Proposal m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0);
+      p.pose = m.best;
+      p.log_weight += m.best_log_likelihood / options_.temperature;
+      evaluations_[i] = m.evaluations;
+    }
+  });
+  if (!points.empty()) {
+    stats_.matches += particles_.size();
+    stats_.match_points += points.size();
+    for (int e : evaluations_) stats_.refine_evaluations += static_cast<std::size_t>(e);
+  }
+}
+
+void RbpfSlam::resample_particles(const std::vector<double>& weights, std::uint64_t update_index) {
+  std::mt19937_64 rng(stream_seed(options_.seed, update_index, ~0ULL));
+  const auto parents = resample(weights, particles_.size(), resampling_method(options_.resampling), rng);
+  std::vector<Particle> next;
+  next.reserve(parents.size());
+  for (std::size_t k : parents) {
+    next.push_back(particles_[k]);  // copies the tile-pointer table only
+    next.back().log_weight = 0;
+  }
+  particles_ = std::move(next);
+}
+
+void RbpfSlam::integrate(const ScanGeometry& scan, std::size_t scan_index) {
   if (options_.single_map) {
     insert_scan(shared_map_, scan, particles_[best_particle()].pose, options_.map);
   } else {
@@ -154,9 +169,6 @@ void RbpfSlam::update(const ScanGeometry& scan, const mrpt::poses::CPose2D& moti
                  [&](std::size_t i) { insert_scan(particles_[i].map, scan, particles_[i].pose, options_.map); });
   }
   for (auto& p : particles_) p.path = std::make_shared<const PathNode>(PathNode{scan_index, p.pose, p.path});
-  stats_.seconds.map_update += since(t0);
-  odometry_at_update_ = odometry_.back();
-  ++stats_.updates;
 }
 
 void RbpfSlam::record_online(double t) {

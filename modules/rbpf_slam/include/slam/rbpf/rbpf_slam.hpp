@@ -4,6 +4,7 @@
 #include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPosePDFParticles.h>
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -12,7 +13,7 @@
 #include "slam/rbpf/grid_map.hpp"
 #include "slam/rbpf/options.hpp"
 #include "slam/rbpf/scan_geometry.hpp"
-#include "slam/rbpf/scan_matcher.hpp"
+#include "slam/rbpf/proposal.hpp"
 
 namespace slam::rbpf {
 
@@ -34,7 +35,7 @@ struct FilterStats {
   std::vector<std::size_t> resample_scans;  ///< scan indices where the particles were resampled
   std::size_t matches = 0;              ///< scan matches run (particles x updates)
   std::size_t match_points = 0;         ///< end points used by the matcher, summed over updates
-  std::size_t refine_evaluations = 0;   ///< Gauss-Newton cost evaluations, summed over all matches
+  std::size_t refine_evaluations = 0;   ///< refinement cost evaluations, summed over all matches
   StageSeconds seconds;
 };
 
@@ -83,11 +84,16 @@ class RbpfSlam {
 
   void initialise(const ScanInput& input, const ScanGeometry& scan);
   void update(const ScanGeometry& scan, const mrpt::poses::CPose2D& motion);
+  /// Moves every particle by its scan-matched proposal and adds its weight.
+  void propose(const std::vector<Point2>& points, double sigma_xy, double sigma_th, std::uint64_t update_index);
+  void resample_particles(const std::vector<double>& weights, std::uint64_t update_index);
+  /// Every particle's map (or the shared one) takes the scan; paths grow by one node.
+  void integrate(const ScanGeometry& scan, std::size_t scan_index);
   void record_online(double t);
 
   RbpfOptions options_;
   odometry::MotionNoise noise_;
-  ScanMatcher matcher_;
+  ProposalMatcher matcher_;
   int threads_;
   std::vector<Particle> particles_;
   GridMap shared_map_;  // single_map mode

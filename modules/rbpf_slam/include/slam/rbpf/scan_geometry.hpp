@@ -4,24 +4,25 @@
 #include <vector>
 
 #include "slam/rbpf/options.hpp"
+#include "slam/scan_matching/point.hpp"
 
 namespace slam::rbpf {
 
-struct Point2f {
-  float x = 0, y = 0;
-};
+using scan_matching::Point2;
 
 /// One scan reduced to what the filter needs, in the robot BODY frame
 /// (lidar mounting applied), computed once per scan and shared by all particles.
 struct ScanGeometry {
-  Point2f origin;                ///< lidar position on the body
-  std::vector<Point2f> free_ends;  ///< one per beam, in beam order: free space reaches here
-  std::vector<Point2f> hits;       ///< end points of valid beams within map range: occupied
-  std::vector<Point2f> match_points;  ///< subsampled end points used by the scan matcher
+  Point2 origin;                    ///< lidar position on the body
+  std::vector<Point2> free_ends;    ///< one per beam, in beam order: free space reaches here
+  std::vector<Point2> hits;         ///< end points of the hits (scan_matching::ScanRays, map ranges)
+  std::vector<Point2> match_points;  ///< subsampled hits used by the scan matcher
 };
 
-/// Beam i points at -aperture/2 + i * aperture/(N-1) in the lidar frame
-/// (reversed when !rightToLeft), then the sensor pose's yaw and position apply.
+/// Beams and hits by scan_matching's one rule (ScanRays) with the map's
+/// min_range / max_range. Free space stops one cell short of a hit, reaches
+/// max_range for longer returns and invalid_clear_range for no return, and
+/// never passes max_clear_range (when > 0).
 ScanGeometry make_scan_geometry(const mrpt::obs::CObservation2DRangeScan& scan, const MapOptions& map,
                                 const MatchOptions& match);
 

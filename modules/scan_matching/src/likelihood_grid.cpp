@@ -1,17 +1,17 @@
-#include "likelihood_grid.hpp"
+#include "slam/scan_matching/likelihood_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace slam::pose_graph {
+namespace slam::scan_matching {
 
 LikelihoodGrid::LikelihoodGrid(const std::vector<Point2>& all_points, double resolution, double sigma,
-                               const double* clip)
+                               const std::array<double, 4>* clip)
     : res_(resolution) {
   std::vector<Point2> clipped;
   if (clip) {
     for (const auto& p : all_points)
-      if (p.x >= clip[0] && p.y >= clip[1] && p.x <= clip[2] && p.y <= clip[3]) clipped.push_back(p);
+      if (p.x >= (*clip)[0] && p.y >= (*clip)[1] && p.x <= (*clip)[2] && p.y <= (*clip)[3]) clipped.push_back(p);
   }
   const std::vector<Point2>& points = clip ? clipped : all_points;
   if (points.empty()) return;
@@ -54,14 +54,16 @@ LikelihoodGrid::LikelihoodGrid(const std::vector<Point2>& all_points, double res
   }
 }
 
-double LikelihoodGrid::interpolate(double x, double y, double* dx, double* dy) const {
-  const double u = x / res_, v = y / res_;
-  const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
-  const double fu = u - i, fv = v - j;
-  const double a = at(i, j), b = at(i + 1, j), c = at(i, j + 1), d = at(i + 1, j + 1);
-  if (dx) *dx = ((b - a) * (1 - fv) + (d - c) * fv) / res_;
-  if (dy) *dy = ((c - a) * (1 - fu) + (d - b) * fu) / res_;
-  return (a * (1 - fu) + b * fu) * (1 - fv) + (c * (1 - fu) + d * fu) * fv;
+void LikelihoodGrid::evidence(const Point2* points, std::size_t n, double* value, double* dx, double* dy) const {
+  const double inv_res = 1.0 / res_;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = points[k].x * inv_res, v = points[k].y * inv_res;
+    const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
+    const Bilinear b = bilinear(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), u - i, v - j);
+    value[k] = b.value;
+    dx[k] = b.du * inv_res;
+    dy[k] = b.dv * inv_res;
+  }
 }
 
 LikelihoodGrid LikelihoodGrid::shifted_max(int s) const {
@@ -93,4 +95,4 @@ std::vector<LikelihoodGrid> build_pyramid(const LikelihoodGrid& fine, int depth)
   return levels;
 }
 
-}  // namespace slam::pose_graph
+}  // namespace slam::scan_matching
