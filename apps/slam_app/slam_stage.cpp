@@ -151,7 +151,7 @@ void bind_slam_options(OptionTable& t, SlamStageOptions& o) {
   t.add("slam", "theta_step", &f.match.theta_step, "Scan matching: rotation step (rad).");
   t.add("slam", "blur", &f.match.blur, "Scan matching: correlate with a 3x3-blurred map.");
   t.add("slam", "beam_gain", &f.match.beam_gain, "Grid stage: log-likelihood of a beam ending in an occupied cell.");
-  t.add("slam", "refine_iterations", &f.match.refine_iterations, "Accepted sub-cell refinement steps (Levenberg-Marquardt; 0 = grid only).");
+  t.add("slam", "refine_iterations", &f.match.refine_iterations, "Gauss-Newton refinement steps below one cell (0 = grid only).");
   t.add("slam", "beam_sigma", &f.match.beam_sigma, "Refinement: std of (1 - evidence) per end point.");
 }
 

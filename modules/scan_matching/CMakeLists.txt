@@ -1,7 +1,7 @@
 # Scan matching shared by the particle filter and the pose graph: the one
 # point type and scan -> points rule, the grid interface the refiner reads
 # (Grid2D) with the likelihood-grid backend, branch-and-bound correlative
-# search and the Levenberg-Marquardt pose refiner with a prior.
+# search and the damped Gauss-Newton pose refiner with a prior.
 add_library(slam_scan_matching
   src/scan_points.cpp
   src/likelihood_grid.cpp

@@ -44,6 +44,9 @@ std::map<std::string, std::function<void(RefineOptions&, double)>> option_table(
   SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
   SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
   SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
+  SLAM_OPT(local_translation_weight); SLAM_OPT(local_rotation_weight); SLAM_OPT(odometry_agreement_xy);
+  SLAM_OPT(odometry_agreement_phi); SLAM_OPT(irregular_stamp_fraction); SLAM_OPT(local_prior_linear_sigma_odometry);
+  SLAM_OPT(rejection_rounds);
 #undef SLAM_OPT
   return t;
 }
@@ -83,7 +86,7 @@ void write_map(const std::string& path, const std::vector<mrpt::poses::CPose2D>&
 
 int main(int argc, char** argv) {
   slam::io::CarmenOptions carmen;
-  std::string out, init_out, map_out, odom = "interp";
+  std::string out, init_out, init_in, map_out, odom = "interp";
   RefineOptions ro;
   const auto table = option_table();
   for (int i = 1; i < argc; ++i) {
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
     if (a == "--log") carmen.path = next();
     else if (a == "--out") out = next();
     else if (a == "--init-out") init_out = next();
+    else if (a == "--init") init_in = next();
     else if (a == "--map-out") map_out = next();
     else if (a == "--laser-x") carmen.laser_x = std::atof(next().c_str());
     else if (a == "--odom") odom = next();
@@ -129,9 +133,15 @@ int main(int argc, char** argv) {
     std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
     std::vector<double> stamps;
     for (const auto& p : odometry) stamps.push_back(p.t), poses.push_back(p.pose);
-    if (!init_out.empty()) write(init_out, stamps, poses);
+    std::vector<mrpt::poses::CPose2D> initial = poses;
+    if (!init_in.empty()) {
+      const auto rows = slam::io::read_tum(init_in);
+      if (rows.size() != poses.size()) slam::io::fail(init_in, "needs one pose per scan");
+      for (std::size_t i = 0; i < rows.size(); ++i) initial[i] = mrpt::poses::CPose2D(rows[i].pose);
+    }
+    if (!init_out.empty()) write(init_out, stamps, initial);
     slam::pose_graph::RefineStats st;
-    const auto refined = slam::pose_graph::refine_trajectory(poses, scans, ro, &st, poses, stamps);
+    const auto refined = slam::pose_graph::refine_trajectory(initial, scans, ro, &st, poses, stamps);
     write(out, stamps, refined);
     if (!map_out.empty()) write_map(map_out, refined, scans, 0.1);
     std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges

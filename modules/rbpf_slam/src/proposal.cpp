@@ -125,9 +125,6 @@ Proposal ProposalMatcher::match(const GridMap& map, const std::vector<Point2>& p
   s.iterations = options_.refine_iterations;
   s.residual_sigma = options_.beam_sigma;
   s.tolerance_xy = 0.01 * resolution_;
-  // The blurred evidence of a wall is peaked: a Gauss-Newton step from a grid node overshoots it
-  // (1e-3 costs a third more evaluations for the same accuracy, 1 loses accuracy in three steps).
-  s.initial_damping = 0.1;
   // Stay in the searched window.
   const double wxy = (R + 1) * resolution_, wth = (theta_steps_ + 1) * options_.theta_step + 1e-3;
   s.lower = {predicted.x() - wxy, predicted.y() - wxy, predicted.phi() - wth};

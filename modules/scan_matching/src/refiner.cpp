@@ -8,9 +8,11 @@
 namespace slam::scan_matching {
 namespace {
 
-// The Levenberg-Marquardt damping is relative to the diagonal, lowered after a
-// good step and raised after a bad one; beyond kMaxDamping the run gives up.
-constexpr double kLower = 0.3, kRaise = 10, kMinDamping = 1e-7, kMaxDamping = 1e4;
+// Damping relative to the Hessian's diagonal: keeps the system positive
+// definite where the scan says nothing (a corridor's axis without a prior)
+// and leaves a well-posed step as it is. Steps are halved at most kHalvings times.
+constexpr double kDamping = 1e-3;
+constexpr int kHalvings = 4;
 
 /// The cost, its Gauss-Newton Hessian and gradient at one pose.
 struct Evaluation {
@@ -97,25 +99,33 @@ Refinement refine_pose(const Grid2D& grid, const std::vector<Point2>& points, co
   const Eigen::Vector3d& info = problem.prior_information();
   Eigen::Vector3d x(start.x(), start.y(), start.phi());
   Evaluation at = problem.evaluate(x);
-  double damping = s.initial_damping;
-  for (int accepted = 0; accepted < s.iterations && !points.empty();) {
+  // Gauss-Newton overshoots the peaked evidence profile of a wall (J^T J
+  // misses its curvature), so a step that does not lower the cost is halved,
+  // and the scale that last lowered it is where the next iteration starts
+  // (doubled after a first-try success).
+  double scale = 1.0;
+  for (int it = 0; it < s.iterations && !points.empty(); ++it) {
     Eigen::Matrix3d A = at.H + Eigen::Matrix3d(info.asDiagonal());
     const Eigen::Vector3d b = at.g + info.asDiagonal() * problem.deviation(x);
-    A.diagonal() += damping * (A.diagonal().array() + 1e-9).matrix();
+    A.diagonal() += kDamping * (A.diagonal().array() + 1e-9).matrix();
     const Eigen::LLT<Eigen::Matrix3d> llt(A);
     if (llt.info() != Eigen::Success) break;
     const Eigen::Vector3d step = -llt.solve(b);
     if (!step.allFinite()) break;
     // Converged: checked before evaluating, so it costs no pass over the points.
     if (step.head<2>().norm() < s.tolerance_xy && std::abs(step[2]) < s.tolerance_phi) break;
-    const Eigen::Vector3d xn = (x + step).cwiseMax(lo).cwiseMin(hi);
-    const Evaluation next = problem.evaluate(xn);
-    if (next.cost < at.cost) {
-      x = xn, at = next, ++accepted;
-      damping = std::max(kMinDamping, damping * kLower);
-    } else if ((damping *= kRaise) > kMaxDamping) {
-      break;
+    bool accepted = false;
+    for (int halving = 0; halving < kHalvings && !accepted; ++halving) {
+      const Eigen::Vector3d xn = (x + step * scale).cwiseMax(lo).cwiseMin(hi);
+      const Evaluation next = problem.evaluate(xn);
+      if (next.cost < at.cost) {
+        x = xn, at = next, accepted = true;
+        if (halving == 0) scale = std::min(1.0, 2 * scale);
+      } else {
+        scale *= 0.5;
+      }
     }
+    if (!accepted) break;
   }
   return summarise(x, at, info, problem.evaluations);
 }

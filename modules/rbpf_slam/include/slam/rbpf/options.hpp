@@ -29,7 +29,7 @@ struct MatchOptions {
   double theta_step = 0.015;      ///< rad; rotation step of the window (the refinement resolves finer)
   bool blur = true;               ///< correlate with a 3x3-blurred map so near misses still count
   double beam_gain = 1.0;         ///< grid stage: log-likelihood of one beam ending in a fully occupied cell
-  int refine_iterations = 3;      ///< accepted refinement steps (scan_matching::refine_pose) below one cell
+  int refine_iterations = 3;      ///< Gauss-Newton steps (scan_matching::refine_pose) refining the best grid node below one cell
   double beam_sigma = 0.3;        ///< refinement: std of (1 - evidence) per end point; smaller = sharper likelihood
 };
 

@@ -19,14 +19,10 @@ struct PosePrior {
 };
 
 struct RefineSettings {
-  int iterations = 10;          ///< accepted steps at most (0: evaluate at the start only)
+  int iterations = 10;          ///< Gauss-Newton steps at most (0: evaluate at the start only)
   double residual_sigma = 1.0;  ///< std-dev of (1 - evidence) per point
   double tolerance_xy = 1e-4;   ///< m; converged once a step would move less than this...
   double tolerance_phi = 1e-4;  ///< rad; ... and turn less than this
-  /// Damping of the first step, relative to the Hessian's diagonal: 1e-3 is
-  /// nearly Gauss-Newton; 1 halves the step, for evidence so peaked that
-  /// Gauss-Newton overshoots it.
-  double initial_damping = 1e-3;
   /// A box (x, y, phi) the pose stays in, e.g. the window a search covered.
   std::array<double, 3> lower{-kInf, -kInf, -kInf}, upper{kInf, kInf, kInf};
   static constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -42,14 +38,12 @@ struct Refinement {
   int evaluations = 0;     ///< passes over the points
 };
 
-/// Sub-cell pose refinement: Levenberg-Marquardt (Eigen's LLT) on
+/// Sub-cell pose refinement: damped Gauss-Newton (Eigen's LLT) on
 /// sum_k (1 - E(T p_k))^2 / (2 sigma^2) plus the prior, E the grid's
 /// bilinear evidence and p_k the points (robot frame), from `start`. A step
-/// that does not lower the cost raises the damping; the run ends after
-/// `iterations` accepted steps, at convergence, or when the damping
-/// explodes. The result's information is the inverse covariance of the
-/// Laplace approximation; the Hessian misses the curvature of the evidence
-/// itself, which is why a step can overshoot a wall's peaked profile.
+/// that does not lower the cost is halved (up to four times); the run ends
+/// after `iterations` steps, at convergence, or when no halving helps. The
+/// result's information is the inverse covariance of the Laplace approximation.
 Refinement refine_pose(const Grid2D& grid, const std::vector<Point2>& points, const mrpt::poses::CPose2D& start,
                        const PosePrior& prior, const RefineSettings& settings);
 
