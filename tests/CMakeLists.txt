@@ -10,3 +10,9 @@ add_dependencies(slam_app_cli_test slam_app)
 
 slam_test(carmen_accuracy_test SOURCES carmen_accuracy_test.cpp LIBS slam::eval)
 add_dependencies(carmen_accuracy_test slam_app)
+
+slam_test(slam_app_runs_test SOURCES slam_app_runs_test.cpp LIBS slam::io)
+if(TARGET slam_app_runs_test)
+  target_compile_definitions(slam_app_runs_test PRIVATE SLAM_SIM_EXE="$<TARGET_FILE:slam_sim>")
+  add_dependencies(slam_app_runs_test slam_app slam_sim)
+endif()

@@ -109,7 +109,7 @@ TEST(SlamAppCli, BadInputsFailWithMessages) {
       {"--ini " + dir + "/missing.ini", "missing.ini: ini file not found"},
       {"--ini " + ini + " --set input.bogus=1", "[input] bogus: unknown key"},
       {"--ini " + ini + " --set input.dataset=6", "Encoders6.npz: file not found"},
-      {"--ini " + ini + " --set input.dataset=x", "[input] dataset: expected a number"},
+      {"--ini " + ini + " --set input.dataset=x", "[input] dataset: expected an integer, got 'x'"},
       {"--ini " + ini + " --set nodot", "--set expects SECTION.KEY=VALUE"},
       {"--ini " + ini + " --frobnicate", "unknown argument '--frobnicate'"},
       {"--ini " + ini + " --set input.use_lidar=true", "Hokuyo5.npz: file not found"},

@@ -10,6 +10,7 @@ packages=(
   libmrpt-graphslam-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libgtest-dev libzip-dev zlib1g-dev libdeflate-dev
+  libtbb-dev
 )
 # Optional extras: the MRPT baseline for benchmarks (--with-baseline) and
 # clang for the fuzz targets (--with-fuzz).

@@ -1,5 +1,4 @@
 add_library(slam_app_lib STATIC
-  option_table.cpp
   app_config.cpp
   progress.cpp
   pipeline.cpp
@@ -8,13 +7,13 @@ add_library(slam_app_lib STATIC
   slam_stage.cpp
 )
 target_include_directories(slam_app_lib PUBLIC .)
-target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture slam::pose_graph slam::rbpf_slam mrpt::config Threads::Threads)
+target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture slam::pose_graph slam::rbpf_slam slam::parallel slam::config)
 slam_warnings(slam_app_lib)
 
 add_executable(slam_app main.cpp)
 target_link_libraries(slam_app PRIVATE slam_app_lib)
 slam_warnings(slam_app)
 
-slam_test(slam_app_options_test SOURCES option_table_test.cpp LIBS slam_app_lib)
+slam_test(slam_app_config_test SOURCES app_config_test.cpp LIBS slam_app_lib)
 slam_test(slam_app_texture_stage_test SOURCES texture_stage_test.cpp LIBS slam_app_lib)
 slam_test(slam_app_slam_stage_test SOURCES slam_stage_test.cpp LIBS slam_app_lib)

@@ -2,54 +2,20 @@
 
 namespace slam::app {
 
-OptionTable AppConfig::table() {
-  OptionTable t;
-  t.describe_section("input", "What to read.");
-  t.add_choice("input", "format", &input.format, {"ece276a", "carmen", "rawlog"},
-               "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz) or an MRPT .rawlog.");
-  t.add_path("input", "path", &input.path,
-             "ECE276A: folder with Encoders<N>.npz etc.; otherwise the log file. Relative to the ini file "
-             "(relative to the working directory when given with --set).",
-             true);
-  t.add("input", "dataset", &input.dataset, "ECE276A data set number <N> in the file names.");
-  t.add("input", "use_lidar", &input.use_lidar, "Read the lidar (false: dead reckoning only).");
-  t.add("input", "use_imu", &input.use_imu, "ECE276A: read the IMU and take the yaw rate from its gyro.");
-  t.add("input", "use_camera", &input.use_camera, "Read the RGB-D frames and build the floor texture map.");
-  t.add("input", "max_seconds", &input.max_seconds, "Process only this many seconds from the start; 0 = all.");
-
-  t.describe_section("robot", "Sensor mounting on the robot body (x forward, y left, z up; metres, radians).");
-  t.add("robot", "lidar_x", &robot.lidar_x, "Lidar position ahead of the body centre.");
-  t.add("robot", "lidar_y", &robot.lidar_y, "Lidar position to the left of the body centre.");
-  t.add("robot", "lidar_z", &robot.lidar_z, "Lidar height above the floor.");
-  t.add("robot", "lidar_yaw", &robot.lidar_yaw, "Lidar yaw on the body.");
-
-  t.describe_section("carmen", "CARMEN logs only.");
-  t.add("carmen", "fov_deg", &carmen.fov_deg, "Field of view of FLASER/RLASER scans (n beams span it).");
-  t.add_choice("carmen", "odometry", &carmen.odometry, {"odom", "laser"},
-               "Odometry at each scan: ODOM lines interpolated at the scan stamp, or the FLASER line's pose.");
-  t.add("carmen", "repair_reversing", &carmen.repair_reversing,
-        "ODOM increments that move forward while the line's velocity is negative (an integrator that lost the "
-        "sign) are reversed before use.");
-
-  t.describe_section("odometry", "Encoders + IMU to motion (ECE276A).");
-  t.add("odometry", "meters_per_tick", &odometry.meters_per_tick, "Wheel travel per encoder tick.");
-  t.add("odometry", "track_width", &odometry.track_width,
-        "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
-  t.add("odometry", "imu_cutoff_hz", &odometry.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables.");
-
-  t.describe_section("motion_noise", "Odometry noise of the particle filter's prediction.");
-  t.add("motion_noise", "xy_per_m", &motion_noise.xy_per_m, "Position noise (m) per metre travelled.");
-  t.add("motion_noise", "xy_per_rad", &motion_noise.xy_per_rad, "Position noise (m) per radian turned.");
-  t.add("motion_noise", "theta_per_rad", &motion_noise.theta_per_rad, "Heading noise (rad) per radian turned.");
-  t.add("motion_noise", "theta_per_m", &motion_noise.theta_per_m, "Heading noise (rad) per metre travelled.");
-  t.add("motion_noise", "xy_min", &motion_noise.xy_min, "Floor on position noise per update (m).");
-  t.add("motion_noise", "theta_min", &motion_noise.theta_min, "Floor on heading noise per update (rad).");
-
-  t.describe_section("output", "Where results go.");
-  t.add_path("output", "dir", &output.dir, "Output folder (created; --out overrides).");
-  bind_texture_options(t, texture);
-  bind_slam_options(t, slam);
-  bind_refine_options(t, refine);
+config::OptionTable AppConfig::table() {
+  config::OptionTable t;
+  t.add_section("input", "What to read.", input);
+  t.add_section("robot", "Sensor mounting on the robot body (x forward, y left, z up; metres, radians).", robot);
+  t.add_section("carmen", "CARMEN logs only.", carmen);
+  t.add_section("odometry", "Encoders + IMU to motion (ECE276A).", odometry);
+  t.add_section("motion_noise", "Odometry noise of the particle filter's prediction.", motion_noise);
+  t.section("output", "Where results go.").path("dir", output.dir, "Output folder (created; --out overrides).");
+  t.section("run", "How the run uses the machine.")
+      .add("threads", run.threads,
+           "Worker threads of every stage (one TBB task arena); 0 = all cores. Results do not depend on it.");
+  t.add_section("texture", "Floor texture map from the RGB-D frames (with [input] use_camera = true).", texture);
+  t.add_section("slam", "Rao-Blackwellised particle filter SLAM over the lidar scans.", slam);
+  t.add_section("refine", "Optional pose-graph refinement of the filter's trajectory (loop closures).", refine);
   return t;
 }
 

@@ -1,17 +1,14 @@
 // slam_app: particle-filter SLAM from a recorded run, driven by one ini file.
 //   slam_app --ini config/ds20.ini [--out DIR] [--set SECTION.KEY=VALUE]... [--quiet]
 //   slam_app --help     lists every section and key with its default.
-#include <mrpt/config/CConfigFileMemory.h>
-
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "app_config.hpp"
 #include "pipeline.hpp"
 #include "slam/io/error.hpp"
+#include "slam/parallel/parallel.hpp"
 
 namespace {
 
@@ -47,7 +44,7 @@ int run(int argc, char** argv) {
       return 0;
     } else if (a == "--help-ini") {
       slam::app::AppConfig defaults;
-      defaults.table().print_ini(std::cout);
+      defaults.table().print_ini(std::cout, "slam_app");
       return 0;
     } else if (a == "--ini") {
       ini_path = next();
@@ -70,26 +67,21 @@ int run(int argc, char** argv) {
     usage(std::cerr);
     throw std::runtime_error("--ini FILE is required");
   }
-  std::ifstream in(ini_path);
-  if (!in) throw slam::io::InputError(ini_path + ": ini file not found or unreadable");
-  std::stringstream text;
-  text << in.rdbuf();
-  mrpt::config::CConfigFileMemory ini;
-  ini.setContent(text.str());
+  auto ini = slam::config::IniFile::read(ini_path);
   std::vector<std::string> cwd_keys;
   for (const auto& [sk, v] : overrides) {
     const auto dot = sk.find('.');
-    ini.write(sk.substr(0, dot), sk.substr(dot + 1), v);
+    ini.set(sk.substr(0, dot), sk.substr(dot + 1), v);
     cwd_keys.push_back(sk);
   }
   slam::app::AppConfig config;
   const auto base = std::filesystem::absolute(ini_path).parent_path().string();
-  config.table().load(ini, ini_path, base, cwd_keys);
+  config.table().load(ini, base, cwd_keys, " (see slam_app --help)");
   if (!out_dir.empty()) config.output.dir = out_dir;
   config.quiet = quiet;
 
   std::signal(SIGINT, on_sigint);
-  slam::app::Pipeline(config).run();
+  slam::parallel::Arena(config.run.threads).run([&] { slam::app::Pipeline(config).run(); });
   if (slam::app::g_stop_requested) {
     std::cerr << "interrupted: outputs cover the part processed\n";
     return 130;

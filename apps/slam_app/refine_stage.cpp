@@ -6,69 +6,6 @@
 
 namespace slam::app {
 
-void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
-  auto& g = o.graph;
-  t.describe_section("refine", "Optional pose-graph refinement of the filter's trajectory (loop closures).");
-  t.add("refine", "enabled", &o.enabled, "Refine the filter's best trajectory with a pose graph.");
-  t.add("refine", "keyframe_distance", &g.keyframe_distance, "m travelled before a new keyframe.");
-  t.add("refine", "keyframe_angle", &g.keyframe_angle, "rad turned before a new keyframe.");
-  t.add("refine", "min_range", &g.min_range, "m; shorter beams are ignored.");
-  t.add("refine", "max_range", &g.max_range, "m; longer beams (and no-return codes) are ignored.");
-  t.add("refine", "match_voxel", &g.match_voxel, "m; scan points used for matching are thinned to this voxel.");
-  t.add("refine", "local_translation_weight", &g.local_translation_weight,
-        "per m; pull of the predicted pose on the sub-cell fit, against the mean squared point residual (0: none).");
-  t.add("refine", "local_rotation_weight", &g.local_rotation_weight, "per rad; the same for the heading.");
-  t.add("refine", "odometry_agreement_xy", &g.odometry_agreement_xy,
-        "m; the odometry predicts the motion between scans where it agrees with the filter's this well.");
-  t.add("refine", "odometry_agreement_phi", &g.odometry_agreement_phi, "rad; the same for the heading.");
-  t.add("refine", "irregular_stamp_fraction", &g.irregular_stamp_fraction,
-        "A scan whose stamp is closer than this times the median gap to a neighbour's gets no odometry pull.");
-  t.add("refine", "grid_resolution", &g.grid_resolution, "m per cell of the matching grids.");
-  t.add("refine", "grid_sigma", &g.grid_sigma, "m; std-dev of the Gaussian around each map point.");
-  t.add("refine", "local_map_keyframes", &g.local_map_keyframes, "Previous keyframes forming the local map.");
-  t.add("refine", "local_linear_window", &g.local_linear_window, "m; +- sequential search around the prediction.");
-  t.add("refine", "local_angular_window", &g.local_angular_window, "rad; +- sequential search.");
-  t.add("refine", "local_angular_step", &g.local_angular_step, "rad; angular step of the sequential search.");
-  t.add("refine", "local_prior_linear_sigma", &g.local_prior_linear_sigma, "m; soft pull towards the prediction.");
-  t.add("refine", "local_prior_angular_sigma", &g.local_prior_angular_sigma, "rad; soft pull towards the prediction.");
-  t.add("refine", "local_prior_linear_sigma_odometry", &g.local_prior_linear_sigma_odometry,
-        "m; the same where the odometry predicts the motion (see odometry_agreement_xy).");
-  t.add("refine", "local_min_score", &g.local_min_score, "Below this match score, fall back to the odometry increment.");
-  t.add("refine", "submap_keyframes", &g.submap_keyframes, "Keyframes per loop-closure submap.");
-  t.add("refine", "loop_every", &g.loop_every, "Search closures for every n-th keyframe.");
-  t.add("refine", "loop_search_radius", &g.loop_search_radius, "m; submap centres nearer than this are candidates.");
-  t.add("refine", "loop_max_candidates", &g.loop_max_candidates, "Nearest candidate submaps tried per keyframe.");
-  t.add("refine", "loop_min_gap", &g.loop_min_gap, "Keyframes between a submap's end and the query.");
-  t.add("refine", "loop_linear_window", &g.loop_linear_window, "m; +- closure search around the estimate.");
-  t.add("refine", "loop_gate_xy", &g.loop_gate_xy, "m; closure window limit: gate_xy + gate_per_m * path length.");
-  t.add("refine", "loop_gate_per_m", &g.loop_gate_per_m, "Closure window growth per metre travelled since the submap.");
-  t.add("refine", "loop_angular_window", &g.loop_angular_window, "rad; +- closure search.");
-  t.add("refine", "loop_angular_step", &g.loop_angular_step, "rad; angular step of the closure search.");
-  t.add("refine", "loop_branch_depth", &g.loop_branch_depth, "Branch-and-bound levels (top step 2^depth cells).");
-  t.add("refine", "loop_cached_submaps", &g.loop_cached_submaps, "Submap grids kept in memory.");
-  t.add("refine", "loop_min_score", &g.loop_min_score, "Mean likelihood of the scan points to accept a closure.");
-  t.add("refine", "loop_min_eigen_ratio", &g.loop_min_eigen_ratio, "Rejects closures in featureless corridors.");
-  t.add("refine", "loop_confirm_keyframes", &g.loop_confirm_keyframes, "A closure needs a consistent second one within this many keyframes.");
-  t.add("refine", "loop_confirm_xy", &g.loop_confirm_xy, "m; agreement required between the two closures.");
-  t.add("refine", "loop_confirm_phi", &g.loop_confirm_phi, "rad; agreement required between the two closures.");
-  t.add("refine", "sequential_sigma_xy", &g.sequential_sigma_xy, "m; sequential edge std-dev.");
-  t.add("refine", "sequential_sigma_phi", &g.sequential_sigma_phi, "rad; sequential edge std-dev.");
-  t.add("refine", "odometry_sigma_xy", &g.odometry_sigma_xy, "m; edge std-dev when scan matching failed.");
-  t.add("refine", "odometry_sigma_phi", &g.odometry_sigma_phi, "rad; edge std-dev when scan matching failed.");
-  t.add("refine", "loop_sigma_xy", &g.loop_sigma_xy, "m; loop-closure edge std-dev.");
-  t.add("refine", "loop_sigma_phi", &g.loop_sigma_phi, "rad; loop-closure edge std-dev.");
-  t.add("refine", "outlier_xy", &g.outlier_xy, "m; closures with a larger residual after optimising are dropped.");
-  t.add("refine", "outlier_phi", &g.outlier_phi, "rad; closures with a larger residual after optimising are dropped.");
-  t.add("refine", "optimize_every", &g.optimize_every, "Min keyframes between optimisations triggered by closures.");
-  t.add("refine", "optimize_growth", &g.optimize_growth, "... and at least this fraction of the keyframes so far.");
-  t.add("refine", "optimizer_iterations", &g.optimizer_iterations, "Levenberg-Marquardt iterations while mapping.");
-  t.add("refine", "final_optimizer_iterations", &g.final_optimizer_iterations, "... and for the final optimisation.");
-  t.add("refine", "rejection_rounds", &g.rejection_rounds,
-        "Re-solves that drop inconsistent closures per optimisation while mapping (the final one takes up to 20).");
-  t.add("refine", "refine_non_keyframes", &g.refine_non_keyframes, "Match non-keyframe scans too (else they follow their keyframe).");
-  t.add("refine", "threads", &g.threads, "Worker threads (results do not depend on it).");
-}
-
 RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::SensorLog& log,
                                    const std::vector<odometry::TimedPose>& estimate,
                                    const std::vector<odometry::TimedPose>& odometry) {

@@ -2,7 +2,6 @@
 #include <string>
 #include <vector>
 
-#include "option_table.hpp"
 #include "slam/io/sensor_log.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
 #include "slam/pose_graph/refine.hpp"
@@ -16,7 +15,11 @@ struct RefineStageOptions {
   pose_graph::RefineOptions graph;
 };
 
-void bind_refine_options(OptionTable& table, RefineStageOptions& o);
+template <class Keys>
+void declare_options(Keys& k, RefineStageOptions& o) {
+  k.add("enabled", o.enabled, "Refine the filter's best trajectory with a pose graph.");
+  declare_options(k, o.graph);
+}
 
 struct RefineStageResult {
   std::vector<odometry::TimedPose> trajectory;  ///< one refined pose per input pose, same stamps

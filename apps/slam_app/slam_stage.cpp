@@ -112,56 +112,12 @@ io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf::GridMap& map
   return g;
 }
 
-void bind_slam_options(OptionTable& t, SlamStageOptions& o) {
-  auto& f = o.filter;
-  t.describe_section("slam", "Rao-Blackwellised particle filter SLAM over the lidar scans.");
-  t.add("slam", "enabled", &o.enabled, "Run the particle filter (false: the estimate is dead reckoning).");
-  t.add("slam", "particles", &f.particles, "Number of particles.");
-  t.add("slam", "seed", &o.seed, "Random seed; the same seed gives the same result for any thread count.");
-  t.add("slam", "threads", &f.threads, "Worker threads over particles; 0 = all cores.");
-  t.add("slam", "single_map", &f.single_map,
-        "The source report's method: one shared map updated from the best particle (else one map per particle).");
-  t.add("slam", "update_distance", &f.update_distance, "Odometry travel (m) before a filter update.");
-  t.add("slam", "update_angle", &f.update_angle, "Odometry rotation (rad) before a filter update.");
-  t.add("slam", "improved_proposal", &f.improved_proposal,
-        "Sample from the Gaussian fitted to the scan-match surface (else jump to its best offset).");
-  t.add("slam", "temperature", &f.temperature, "Weights use log-likelihood / temperature.");
-  t.add("slam", "resample_threshold", &f.resample_threshold, "Resample when ESS < this fraction of the particles.");
-  t.add_choice("slam", "resampling", &f.resampling, {"systematic", "stratified"}, "Resampling scheme.");
-  t.add_choice("slam", "online_estimate", &f.online_estimate, {"best", "mean"},
-               "trajectory_online.tum: best particle or weighted mean at each stamp.");
-  t.add("slam", "snapshot_every", &o.snapshot_every, "Write snapshots/snapshot_<scan>.png every N scans; 0 = off.");
-  t.add("slam", "resolution", &f.map.resolution, "Map cell size (m).");
-  t.add("slam", "hit_logodds", &f.map.hit_logodds, "Log-odds added to a cell holding a beam end point.");
-  t.add("slam", "miss_logodds", &f.map.miss_logodds, "Log-odds added to cells a beam passes through.");
-  t.add("slam", "min_logodds", &f.map.min_logodds, "Lower clamp of a cell's log-odds.");
-  t.add("slam", "max_logodds", &f.map.max_logodds, "Upper clamp of a cell's log-odds.");
-  t.add("slam", "min_range", &f.map.min_range, "Shorter returns are invalid (m).");
-  t.add("slam", "max_range", &f.map.max_range, "Longer returns clear free space up to here but add no hit (m).");
-  t.add("slam", "invalid_clear_range", &f.map.invalid_clear_range,
-        "Invalid / no-return beams clear free space this far (m); 0 = not at all.");
-  t.add("slam", "max_clear_range", &f.map.max_clear_range,
-        "No beam clears free space farther than this (m); 0 = up to max_range. Scan matching reads only "
-        "occupied cells, so this trades far free space in the map image for map-update time.");
-  t.add("slam", "match_beam_spacing", &f.match.beam_min_spacing, "Scan matching: min spacing of used end points (m).");
-  t.add("slam", "match_beam_stride", &f.match.beam_stride, "Scan matching: use at most every n-th beam.");
-  t.add("slam", "match_max_range", &f.match.max_range, "Scan matching: ignore longer beams (m).");
-  t.add("slam", "search_xy", &f.match.search_xy, "Scan matching: translation window +- (m).");
-  t.add("slam", "search_theta", &f.match.search_theta, "Scan matching: rotation window +- (rad).");
-  t.add("slam", "theta_step", &f.match.theta_step, "Scan matching: rotation step (rad).");
-  t.add("slam", "blur", &f.match.blur, "Scan matching: correlate with a 3x3-blurred map.");
-  t.add("slam", "beam_gain", &f.match.beam_gain, "Grid stage: log-likelihood of a beam ending in an occupied cell.");
-  t.add("slam", "refine_iterations", &f.match.refine_iterations, "Gauss-Newton refinement steps below one cell (0 = grid only).");
-  t.add("slam", "beam_sigma", &f.match.beam_sigma, "Refinement: std of (1 - evidence) per end point.");
-}
-
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
                                const std::string& dir_in, bool quiet) {
   const auto t_start = Clock::now();
   SlamStageResult result;
-  rbpf::RbpfOptions fo = o.filter;
-  fo.seed = static_cast<unsigned long long>(o.seed);
+  const rbpf::RbpfOptions& fo = o.filter;
   rbpf::RbpfSlam slam(fo, noise);
   const std::string dir = dir_in + "/";
   fs::create_directories(dir);
@@ -176,7 +132,11 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
     const double t = odometry_at_scans[i].t;
     if (t < last_t) ++skipped;
     last_t = t;
-    slam.process({t, odometry_at_scans[i].pose, log.scans[i]});
+    try {
+      slam.process({t, odometry_at_scans[i].pose, log.scans[i]});
+    } catch (const std::exception& e) {
+      io::fail(log.source, "scan " + std::to_string(i) + " (t = " + std::to_string(t) + " s): " + e.what());
+    }
     dead_reckoning.push_back(odometry_at_scans[i]);
     if (o.snapshot_every > 0 && i % static_cast<std::size_t>(o.snapshot_every) == 0)
       write_snapshot(dir, i, slam, dead_reckoning);

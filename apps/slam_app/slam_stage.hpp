@@ -4,7 +4,6 @@
 #include <string>
 #include <vector>
 
-#include "option_table.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/sensor_log.hpp"
 #include "slam/odometry/motion_model.hpp"
@@ -16,16 +15,20 @@ namespace slam::app {
 
 /// [slam]: the Rao-Blackwellised particle filter over the lidar scans.
 struct SlamStageOptions {
-  bool enabled = true;       ///< false: the estimate stays dead reckoning
-  int seed = 1;              ///< copied into filter.seed (the option table binds ints)
-  int snapshot_every = 0;    ///< write snapshots/snapshot_<scan>.png every this many scans; 0 = off
-  rbpf::RbpfOptions filter;  ///< every filter knob, with its defaults
+  bool enabled = true;
+  int snapshot_every = 0;
+  rbpf::RbpfOptions filter;
   /// Called after each scan the filter processed, with the scans done so far
   /// (not an ini key: a hook for callers and tests).
   std::function<void(std::size_t)> after_scan;
 };
 
-void bind_slam_options(OptionTable& table, SlamStageOptions& o);
+template <class Keys>
+void declare_options(Keys& k, SlamStageOptions& o) {
+  k.add("enabled", o.enabled, "Run the particle filter (false: the estimate is dead reckoning).");
+  declare_options(k, o.filter);
+  k.add("snapshot_every", o.snapshot_every, "Write snapshots/snapshot_<scan>.png every N scans; 0 = off.");
+}
 
 struct SlamStageResult {
   std::vector<odometry::TimedPose> trajectory;  ///< final best particle at every lidar stamp processed

@@ -45,7 +45,6 @@ std::size_t lines_of(const std::string& path) {
 SlamStageOptions small() {
   SlamStageOptions o;
   o.filter.particles = 5;
-  o.filter.threads = 2;
   return o;
 }
 

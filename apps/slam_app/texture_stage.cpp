@@ -14,35 +14,6 @@
 
 namespace slam::app {
 
-void bind_texture_options(OptionTable& t, TextureStageOptions& o) {
-  t.describe_section("texture", "Floor texture map from the RGB-D frames (with [input] use_camera = true).");
-  t.add_path("texture", "trajectory", &o.trajectory,
-             "TUM trajectory to texture with (e.g. the ground truth); empty = the final SLAM estimate.");
-  t.add("texture", "rgb_pair_tolerance", &o.rgb_pair_tolerance,
-        "Seconds: a disparity frame pairs with the nearest RGB frame this close; others are skipped and counted.");
-  t.add("texture", "stride", &o.stride, "Use every n-th depth pixel in both directions (bounds the work).");
-  t.add("texture", "min_depth", &o.min_depth, "Depth readings nearer than this (m) are dropped.");
-  t.add("texture", "max_depth", &o.max_depth, "Depth readings farther than this (m) are dropped.");
-  t.add_choice("texture", "floor_method", &o.floor_method, {"ransac", "height"},
-               "ransac: fit the floor plane per frame in the body frame (right on ramps); height: |world z| < "
-               "height_threshold (the report's method).");
-  t.add("texture", "height_threshold", &o.height_threshold, "Height method: floor points have |z| below this (m).");
-  t.add("texture", "ransac_band", &o.ransac_band, "RANSAC fits points with |body z| below this (m).");
-  t.add("texture", "ransac_distance", &o.ransac_distance, "RANSAC inlier distance to the plane (m).");
-  t.add("texture", "ransac_max_tilt_deg", &o.ransac_max_tilt_deg, "Floor plane normal within this of body z.");
-  t.add("texture", "resolution", &o.resolution, "Cell size (m) when no occupancy map sets the grid.");
-  t.add("texture", "margin", &o.margin, "Metres around the trajectory when no occupancy map sets the grid.");
-  t.add("texture", "weight_by_distance", &o.weight_by_distance,
-        "Weigh colour samples by 1/depth^2 (near views are sharper); false = plain mean.");
-  t.add("texture", "threads", &o.threads, "Worker threads over frames (the result does not depend on it).");
-  t.add("texture", "export_3d", &o.export_3d, "Also write floor.pcd, cloud.pcd, map.bt and map_color.ot.");
-  t.add("texture", "voxel_leaf", &o.voxel_leaf, "VoxelGrid leaf (m) of floor.pcd and cloud.pcd.");
-  t.add("texture", "octomap_resolution", &o.octomap_resolution, "Leaf size (m) of map.bt and map_color.ot.");
-  t.add("texture", "octomap_max_range", &o.octomap_max_range, "Camera rays are cut at this range (m).");
-  t.add("texture", "octomap_lidar_max_range", &o.octomap_lidar_max_range, "Lidar rays are cut at this range (m).");
-  t.add("texture", "lidar_scan_step", &o.lidar_scan_step, "Every n-th lidar scan goes into map.bt.");
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -58,27 +29,6 @@ std::vector<io::TumPose> trajectory_for(const TextureStageOptions& o, const std:
   }
   std::stable_sort(traj.begin(), traj.end(), [](const io::TumPose& a, const io::TumPose& b) { return a.t < b.t; });
   return traj;
-}
-
-texture::TextureOptions builder_options(const TextureStageOptions& o) {
-  texture::TextureOptions t;
-  t.cloud.stride = o.stride;
-  t.cloud.min_depth = o.min_depth;
-  t.cloud.max_depth = o.max_depth;
-  t.floor.method = o.floor_method;
-  t.floor.height_threshold = o.height_threshold;
-  t.floor.band = o.ransac_band;
-  t.floor.distance = o.ransac_distance;
-  t.floor.max_tilt_deg = o.ransac_max_tilt_deg;
-  t.weight_by_distance = o.weight_by_distance;
-  t.threads = o.threads;
-  t.export_3d = o.export_3d;
-  t.voxel_leaf = o.voxel_leaf;
-  t.octomap.resolution = o.octomap_resolution;
-  t.octomap.max_range = o.octomap_max_range;
-  t.octomap.lidar_max_range = o.octomap_lidar_max_range;
-  t.lidar_scan_step = o.lidar_scan_step;
-  return t;
 }
 
 io::Polyline path_line(const std::vector<io::TumPose>& traj) {
@@ -114,7 +64,7 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   const bool on_map = occupancy && o.trajectory.empty();
   const io::GeoRef geo = on_map ? *occupancy : io::fit_georef({line}, o.resolution, o.margin);
 
-  texture::TextureBuilder builder(geo, builder_options(o));
+  texture::TextureBuilder builder(geo, o.builder);
   {
     Progress progress("texture", jobs.size(), !quiet);
     builder.add_frames(jobs, [&](std::size_t done) { progress.update(done); }, &g_stop_requested);
@@ -134,7 +84,7 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
   Json j;
   j.begin_object();
   j.field("trajectory", o.trajectory.empty() ? std::string("estimate") : o.trajectory);
-  j.field("floor_method", o.floor_method);
+  j.field("floor_method", o.builder.floor.method);
   j.field("rgbd_frames", double(pairing.frames))
       .field("unpaired_frames", double(pairing.unpaired))
       .field("frames_outside_trajectory", double(pairing.outside_trajectory))
@@ -159,8 +109,8 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
       .field("frames_cpu_s", s.frames_cpu_seconds)
       .field("cpu_ms_per_frame", s.frames > 0 ? 1000.0 * s.frames_cpu_seconds / double(s.frames) : 0.0)
       .field("write_2d_s", write_2d_s);
-  j.field("export_3d", o.export_3d);
-  if (o.export_3d) {
+  j.field("export_3d", o.builder.export_3d);
+  if (o.builder.export_3d) {
     j.field("export_3d_gather_s", s.export_3d_seconds)
         .field("export_3d_write_s", builder.write_3d_seconds())
         .field("lidar_scans_in_octomap", double(s.lidar_scans));

@@ -2,34 +2,30 @@
 #include <string>
 #include <vector>
 
-#include "option_table.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/sensor_log.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "slam/texture/texture_builder.hpp"
 
 namespace slam::app {
 
 /// [texture]: the floor texture map (and optional 3-D exports) from the
 /// RGB-D frames; runs when [input] use_camera is on.
 struct TextureStageOptions {
-  std::string trajectory;            ///< TUM file to texture with (e.g. ground truth); empty = the SLAM estimate
-  double rgb_pair_tolerance = 0.05;  ///< s; disparity frames without an RGB frame this close are skipped
-  int stride = 2;
-  double min_depth = 0.4, max_depth = 5.0;
-  std::string floor_method = "ransac";  ///< ransac | height
-  double height_threshold = 0.05;
-  double ransac_band = 0.15, ransac_distance = 0.02, ransac_max_tilt_deg = 15.0;
-  double resolution = 0.05;  ///< m per cell when no occupancy map gives the grid
-  double margin = 5.0;       ///< m around the trajectory when no occupancy map gives the grid
-  bool weight_by_distance = true;
-  int threads = 2;
-  bool export_3d = false;
-  double voxel_leaf = 0.02;
-  double octomap_resolution = 0.05, octomap_max_range = 5.0, octomap_lidar_max_range = 10.0;
-  int lidar_scan_step = 5;
+  std::string trajectory;
+  double rgb_pair_tolerance = 0.05;
+  double resolution = 0.05, margin = 5.0;
+  texture::TextureOptions builder;
 };
 
-void bind_texture_options(OptionTable& table, TextureStageOptions& o);
+template <class Keys>
+void declare_options(Keys& k, TextureStageOptions& o) {
+  k.path("trajectory", o.trajectory, "TUM trajectory to texture with (e.g. the ground truth); empty = the final SLAM estimate.");
+  k.add("rgb_pair_tolerance", o.rgb_pair_tolerance, "Seconds: a disparity frame pairs with the nearest RGB frame this close; others are skipped and counted.");
+  k.add("resolution", o.resolution, "Cell size (m) when no occupancy map sets the grid.");
+  k.add("margin", o.margin, "Metres around the trajectory when no occupancy map sets the grid.");
+  declare_options(k, o.builder);
+}
 
 struct TextureStageResult {
   std::string summary_json;  ///< a JSON object for summary.json's "texture" field

@@ -91,7 +91,7 @@ TEST(TextureStage, OccupancyGridAndTumTrajectoryAreUsed) {
   io::write_tum(dir + "/truth.tum", {{90.0, mrpt::poses::CPose3D()}, {110.0, mrpt::poses::CPose3D(2, 0, 0, 0, 0, 0)}});
   TextureStageOptions o;
   o.trajectory = dir + "/truth.tum";
-  o.export_3d = true;
+  o.builder.export_3d = true;
   io::GeoRef grid;
   grid.resolution = 0.1;
   grid.origin_x = -1;

@@ -15,7 +15,7 @@ add_library(slam_pose_graph
 )
 add_library(slam::pose_graph ALIAS slam_pose_graph)
 target_include_directories(slam_pose_graph PUBLIC include)
-target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE slam::scan_matching mrpt::graphslam Threads::Threads)
+target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE slam::scan_matching slam::parallel mrpt::graphslam)
 slam_warnings(slam_pose_graph)
 
-slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph)
+slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph slam::parallel)

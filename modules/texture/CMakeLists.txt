@@ -31,14 +31,14 @@ add_library(slam::texture ALIAS slam_texture)
 target_include_directories(slam_texture PUBLIC include)
 target_include_directories(slam_texture SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${LIBDEFLATE_INCLUDE_DIR})
 target_link_libraries(slam_texture
-  PUBLIC slam::kinect slam::io mrpt::obs mrpt::poses Threads::Threads
-  PRIVATE pcl_common pcl_io pcl_filters pcl_sample_consensus pcl_segmentation ${OCTOMAP_LIBRARIES} ${LIBDEFLATE_LIBRARY})
+  PUBLIC slam::kinect slam::io mrpt::obs mrpt::poses
+  PRIVATE slam::parallel pcl_common pcl_io pcl_filters pcl_sample_consensus pcl_segmentation ${OCTOMAP_LIBRARIES} ${LIBDEFLATE_LIBRARY})
 slam_warnings(slam_texture)
 
 slam_test(texture_test
   SOURCES src/rgbd_cloud_test.cpp src/floor_filter_test.cpp src/frame_jobs_test.cpp src/texture_builder_test.cpp
   src/fast_png_test.cpp
-  LIBS slam::texture)
+  LIBS slam::texture slam::parallel)
 # The export round-trip reads the files back with PCL's and OctoMap's own readers.
 slam_test(texture_export_test SOURCES src/exports_test.cpp LIBS slam::texture pcl_common pcl_io ${OCTOMAP_LIBRARIES})
 if(TARGET texture_export_test)

@@ -12,14 +12,13 @@
 //                   pose lags);  flaser: the pose stored with each scan.
 //                   Reversing repaired as slam_app's [carmen] repair_reversing;
 //                   the odometry also predicts and pulls the matches, as in slam_app.
-//   --set           overrides a RefineOptions field (names as in refine.hpp).
+//   --set           overrides a [refine] key of slam_app (see config/reference.ini).
 #include <cstdlib>
-#include <functional>
 #include <iostream>
-#include <map>
 #include <string>
 #include <vector>
 
+#include "slam/config/option_table.hpp"
 #include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
@@ -31,24 +30,17 @@ namespace {
 
 using slam::pose_graph::RefineOptions;
 
-std::map<std::string, std::function<void(RefineOptions&, double)>> option_table() {
-  std::map<std::string, std::function<void(RefineOptions&, double)>> t;
-#define SLAM_OPT(name) t[#name] = [](RefineOptions& o, double v) { o.name = static_cast<decltype(o.name)>(v); }
-  SLAM_OPT(keyframe_distance); SLAM_OPT(keyframe_angle); SLAM_OPT(min_range); SLAM_OPT(max_range);
-  SLAM_OPT(match_voxel); SLAM_OPT(grid_resolution); SLAM_OPT(grid_sigma); SLAM_OPT(local_map_keyframes);
-  SLAM_OPT(local_linear_window); SLAM_OPT(local_angular_window); SLAM_OPT(local_angular_step);
-  SLAM_OPT(local_prior_linear_sigma); SLAM_OPT(local_prior_angular_sigma); SLAM_OPT(local_min_score);
-  SLAM_OPT(submap_keyframes); SLAM_OPT(loop_every); SLAM_OPT(loop_search_radius); SLAM_OPT(loop_max_candidates);
-  SLAM_OPT(loop_min_gap); SLAM_OPT(loop_linear_window); SLAM_OPT(loop_angular_window); SLAM_OPT(loop_angular_step);
-  SLAM_OPT(loop_branch_depth); SLAM_OPT(loop_gate_xy); SLAM_OPT(loop_gate_per_m); SLAM_OPT(loop_confirm_keyframes); SLAM_OPT(loop_confirm_xy); SLAM_OPT(loop_confirm_phi); SLAM_OPT(loop_cached_submaps); SLAM_OPT(loop_min_score); SLAM_OPT(loop_min_eigen_ratio); SLAM_OPT(sequential_sigma_xy);
-  SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
-  SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
-  SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
-  SLAM_OPT(local_translation_weight); SLAM_OPT(local_rotation_weight); SLAM_OPT(odometry_agreement_xy);
-  SLAM_OPT(odometry_agreement_phi); SLAM_OPT(irregular_stamp_fraction); SLAM_OPT(local_prior_linear_sigma_odometry);
-  SLAM_OPT(rejection_rounds);
-#undef SLAM_OPT
-  return t;
+/// Applies NAME=VALUE overrides to RefineOptions by their [refine] keys (the slam_app ones).
+void apply_overrides(RefineOptions& o, const std::vector<std::string>& sets) {
+  slam::config::OptionTable table;
+  table.add_section("refine", "", o);
+  slam::config::IniFile ini("--set", "");
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--set expects NAME=VALUE, got '" + kv + "'");
+    ini.set("refine", kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  table.load(ini, ".", {});
 }
 
 void write(const std::string& path, const std::vector<double>& t, const std::vector<mrpt::poses::CPose2D>& p) {
@@ -88,7 +80,7 @@ int main(int argc, char** argv) {
   slam::io::CarmenOptions carmen;
   std::string out, init_out, init_in, map_out, odom = "interp";
   RefineOptions ro;
-  const auto table = option_table();
+  std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -106,14 +98,7 @@ int main(int argc, char** argv) {
     else if (a == "--laser-x") carmen.laser_x = std::atof(next().c_str());
     else if (a == "--odom") odom = next();
     else if (a == "--set") {
-      const std::string kv = next();
-      const auto eq = kv.find('=');
-      const auto it = table.find(kv.substr(0, eq));
-      if (eq == std::string::npos || it == table.end()) {
-        std::cerr << "--set: unknown option '" << kv << "'\n";
-        return 2;
-      }
-      it->second(ro, std::atof(kv.c_str() + eq + 1));
+      sets.push_back(next());
     } else {
       std::cerr << "unknown argument '" << a << "'\n";
       return 2;
@@ -125,6 +110,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    apply_overrides(ro, sets);
     auto log = slam::io::load_carmen(carmen);
     // The same odometry as slam_app with config/carmen.ini ([carmen] odometry, repair_reversing).
     const auto odometry = slam::odometry::odometry_at_scans(log, odom == "interp", true);

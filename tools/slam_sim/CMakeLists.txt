@@ -9,7 +9,7 @@ add_library(slam_sim_lib
   src/simulator.cpp
 )
 target_include_directories(slam_sim_lib PUBLIC include)
-target_link_libraries(slam_sim_lib PUBLIC slam::io slam::odometry slam::kinect mrpt::config mrpt::poses Threads::Threads)
+target_link_libraries(slam_sim_lib PUBLIC slam::io slam::odometry slam::kinect slam::parallel mrpt::poses PRIVATE slam::config)
 slam_warnings(slam_sim_lib)
 
 add_executable(slam_sim src/main.cpp)

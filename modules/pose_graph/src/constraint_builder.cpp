@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "keyframes.hpp"
-#include "parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/scan_matching/branch_and_bound.hpp"
 
 namespace slam::pose_graph {
@@ -54,7 +54,7 @@ bool ConstraintBuilder::add_loop_closures(Graph& graph, Submaps& submaps, int k)
   const auto& est = graph.poses;
   const auto& points = graph.keyframes[k].match_points;
   std::vector<scan_matching::Refinement> res(ids.size());
-  parallel_for(ids.size(), o_.threads, [&](std::size_t i) {
+  parallel::for_each(ids.size(), [&](std::size_t i) {
     const Submap& m = submaps[ids[i]];
     scan_matching::SearchWindow so;
     // The estimate cannot have drifted more than the path since the anchor allows.

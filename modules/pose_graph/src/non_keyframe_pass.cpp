@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/scan_matching/branch_and_bound.hpp"
 
 namespace slam::pose_graph {
@@ -76,7 +76,7 @@ std::vector<CPose2D> match_non_keyframe_scans(const Graph& graph, const ScanList
   std::vector<std::vector<std::size_t>> members(kf.size());
   for (std::size_t i = 0; i < n; ++i)
     if (scans[i] && kf[owner[i]].scan != i) members[owner[i]].push_back(i);
-  parallel_for(kf.size(), o.threads, [&](std::size_t k) {
+  parallel::for_each(kf.size(), [&](std::size_t k) {
     if (!members[k].empty()) match_members(graph, static_cast<int>(k), members[k], scans, prediction, o, out);
   });
   return out;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "slam/parallel/parallel.hpp"
+
 namespace {
 
 using mrpt::poses::CPose2D;
@@ -155,12 +157,10 @@ TEST(RefineTrajectory, DeterministicAndIndependentOfThreads) {
   const auto truth = ring_path();
   const auto odo = drifting_odometry(truth);
   const auto scans = scans_of(ring_world(), truth);
-  RefineOptions o;
-  o.threads = 2;
-  const auto a = refine_trajectory(odo, scans, o);
-  const auto b = refine_trajectory(odo, scans, o);
-  o.threads = 1;
-  const auto c = refine_trajectory(odo, scans, o);
+  std::vector<CPose2D> a, b, c;
+  slam::parallel::Arena(2).run([&] { a = refine_trajectory(odo, scans); });
+  slam::parallel::Arena(3).run([&] { b = refine_trajectory(odo, scans); });
+  slam::parallel::Arena(1).run([&] { c = refine_trajectory(odo, scans); });
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     for (const auto* other : {&b[i], &c[i]}) {

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "keyframes.hpp"
-#include "parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 
 namespace slam::pose_graph {
 
@@ -50,7 +50,7 @@ void Submaps::ensure_pyramids(const std::vector<int>& ids) {
     cache_.push_back(id);
     if (!submaps_[id].pyramid) missing.push_back(id);
   }
-  parallel_for(missing.size(), o_.threads, [&](std::size_t i) {
+  parallel::for_each(missing.size(), [&](std::size_t i) {
     Submap& m = submaps_[missing[i]];
     m.pyramid = std::make_shared<const std::vector<LikelihoodGrid>>(
         build_pyramid(LikelihoodGrid(m.points, o_.grid_resolution, o_.grid_sigma), o_.loop_branch_depth));

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace slam::rbpf {
 
@@ -22,6 +23,15 @@ void GridMap::reserve(int cx0, int cy0, int cx1, int cy1) {
     ny0 = std::min(ny0, ty0_);
     nx1 = std::max(nx1, tx0_ + ntx_);
     ny1 = std::max(ny1, ty0_ + nty_);
+  }
+  // A map of a building stays far below this; one beyond it comes from a
+  // pose kilometres away (an odometry glitch), and would exhaust the memory.
+  const double tiles = static_cast<double>(nx1 - nx0) * static_cast<double>(ny1 - ny0);
+  if (tiles > kMaxTiles) {
+    const double side = kTileSize * resolution_;
+    throw std::length_error("the map would span " + std::to_string(std::lround((nx1 - nx0) * side)) + " x " +
+                            std::to_string(std::lround((ny1 - ny0) * side)) +
+                            " m: a pose is implausibly far away (an odometry glitch?)");
   }
   std::vector<std::shared_ptr<Tile>> grown(static_cast<std::size_t>(nx1 - nx0) * (ny1 - ny0));
   for (int y = 0; y < nty_; ++y)

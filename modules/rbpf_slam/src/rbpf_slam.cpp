@@ -4,11 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
-#include "parallel.hpp"
 #include "slam/rbpf/map_update.hpp"
 #include "slam/rbpf/resampling.hpp"
+#include "slam/parallel/parallel.hpp"
 
 namespace slam::rbpf {
 namespace {
@@ -35,8 +34,6 @@ RbpfSlam::RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& nois
     : options_(options),
       noise_(noise),
       matcher_(options.match, options.map),
-      threads_(options.threads > 0 ? options.threads
-                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
       shared_map_(options.map.resolution) {
   check(options_);
 }
@@ -54,6 +51,8 @@ void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
 
 void RbpfSlam::process(const ScanInput& in) {
   if (!in.scan) throw std::invalid_argument("RbpfSlam::process: scan is null");
+  if (!std::isfinite(in.odometry.x()) || !std::isfinite(in.odometry.y()) || !std::isfinite(in.odometry.phi()))
+    throw std::invalid_argument("the odometry pose is not finite");
   // Stamps only label the poses: scans are processed in the order given (file
   // order), since some logs' stamps run backwards (Intel's, 631 times).
   const ScanGeometry scan = make_scan_geometry(*in.scan, options_.map, options_.match);
@@ -120,7 +119,7 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
                        std::uint64_t update_index) {
   // Scan-matched proposal and weights, one independent random stream per particle.
   evaluations_.assign(particles_.size(), 0);
-  parallel_for(particles_.size(), threads_, [&](std::size_t i) {
+  parallel::for_each(particles_.size(), [&](std::size_t i) {
     Particle& p = particles_[i];
     std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
     const GridMap& map = options_.single_map ? shared_map_ : p.map;
@@ -165,8 +164,8 @@ void RbpfSlam::integrate(const ScanGeometry& scan, std::size_t scan_index) {
   if (options_.single_map) {
     insert_scan(shared_map_, scan, particles_[best_particle()].pose, options_.map);
   } else {
-    parallel_for(particles_.size(), threads_,
-                 [&](std::size_t i) { insert_scan(particles_[i].map, scan, particles_[i].pose, options_.map); });
+    parallel::for_each(particles_.size(),
+                       [&](std::size_t i) { insert_scan(particles_[i].map, scan, particles_[i].pose, options_.map); });
   }
   for (auto& p : particles_) p.path = std::make_shared<const PathNode>(PathNode{scan_index, p.pose, p.path});
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <random>
 
+#include "slam/parallel/parallel.hpp"
 #include "synthetic_world.hpp"
 
 namespace slam::rbpf {
@@ -45,7 +46,6 @@ double rmse(const std::vector<CPose2D>& a, const std::vector<CPose2D>& b) {
 RbpfOptions small_options() {
   RbpfOptions o;
   o.particles = 10;
-  o.threads = 2;
   return o;
 }
 
@@ -116,9 +116,9 @@ TEST(RbpfSlam, SameSeedSameTrajectoryAnyThreadCount) {
   std::vector<std::vector<CPose2D>> runs;
   for (int threads : {1, 2, 4, 2}) {
     RbpfOptions o = small_options();
-    o.threads = threads;
     o.resample_threshold = 0.9;  // exercise resampling too
-    runs.push_back(run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(3)).estimate);
+    parallel::Arena(threads).run(
+        [&] { runs.push_back(run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(3)).estimate); });
   }
   for (std::size_t k = 1; k < runs.size(); ++k) {
     ASSERT_EQ(runs[k].size(), runs[0].size());
@@ -182,6 +182,24 @@ TEST(RbpfSlam, RejectsBadOptionsAndInput) {
   EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
   RbpfSlam slam(RbpfOptions{}, odometry::MotionNoise{});
   EXPECT_THROW(slam.process({0, CPose2D(), nullptr}), std::invalid_argument);
+  const auto scan = test::synthetic_scan(test::synthetic_room(), CPose2D(5, 2, 0));
+  EXPECT_THROW(slam.process({0, CPose2D(std::nan(""), 0, 0), scan}), std::invalid_argument);
+}
+
+TEST(RbpfSlam, AnImplausibleJumpIsAnErrorRaisedInAWorkerAndCaughtHere) {
+  // One glitch of the odometry (4 000 km) would have every particle's map
+  // allocate a table for the span; the map refuses, on a worker thread, and
+  // the error reaches the caller instead of ending the program.
+  const auto world = test::synthetic_room();
+  RbpfSlam slam(small_options(), odometry::MotionNoise{});
+  slam.process({0.0, CPose2D(5, 2, 0), test::synthetic_scan(world, CPose2D(5, 2, 0))});
+  try {
+    parallel::Arena(2).run(
+        [&] { slam.process({0.1, CPose2D(4e6, 2, 0), test::synthetic_scan(world, CPose2D(5, 2, 0))}); });
+    FAIL() << "no error";
+  } catch (const std::length_error& e) {
+    EXPECT_NE(std::string(e.what()).find("implausibly far"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -2,15 +2,12 @@
 
 #include <chrono>
 #include <ctime>
-#include <condition_variable>
-#include <exception>
 #include <filesystem>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include <memory>
 
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/texture/fast_png.hpp"
 
 namespace slam::texture {
@@ -124,77 +121,6 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   return r;
 }
 
-/// Runs produce(i) for i in [0, n) on `threads` workers and consume(i, result)
-/// on the calling thread strictly in index order; workers stay at most a
-/// small window ahead, so memory stays bounded. The first exception stops
-/// everything and is rethrown here.
-template <typename Result, typename Produce, typename Consume>
-void ordered_parallel(std::size_t n, int threads, const std::atomic<bool>* stop, Produce produce, Consume consume) {
-  auto stopped = [&] { return stop && stop->load(); };
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < n && !stopped(); ++i) {
-      Result r = produce(i);
-      consume(i, r);
-    }
-    return;
-  }
-  const std::size_t window = 4 * static_cast<std::size_t>(threads);
-  std::vector<std::optional<Result>> slots(window);
-  std::mutex m;
-  std::condition_variable cv;
-  std::size_t next = 0, consumed = 0;
-  bool abort = false;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (;;) {
-      std::size_t i;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        cv.wait(lock, [&] { return abort || next >= n || next < consumed + window; });
-        if (abort || next >= n) return;
-        i = next++;
-      }
-      try {
-        Result r = produce(i);
-        std::lock_guard<std::mutex> lock(m);
-        slots[i % window] = std::move(r);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        abort = true;
-      }
-      cv.notify_all();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  try {
-    for (std::size_t i = 0; i < n; ++i) {
-      Result r;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        cv.wait(lock, [&] { return abort || slots[i % window].has_value(); });
-        if (abort || stopped()) break;
-        r = std::move(*slots[i % window]);
-        slots[i % window].reset();
-        consumed = i + 1;
-      }
-      cv.notify_all();
-      consume(i, r);
-    }
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(m);
-    if (!error) error = std::current_exception();
-  }
-  {
-    std::lock_guard<std::mutex> lock(m);
-    abort = true;
-  }
-  cv.notify_all();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 }  // namespace
 
 struct TextureBuilder::Scene3d {
@@ -216,25 +142,31 @@ void TextureBuilder::add_frames(const std::vector<FrameJob>& jobs, const std::fu
                                 const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   std::size_t done = 0;
-  ordered_parallel<FrameResult>(
-      jobs.size(), options_.threads, stop, [&](std::size_t i) { return process_frame(jobs[i], options_, map_); },
-      [&](std::size_t, FrameResult& r) {
-        const double cpu0 = thread_cpu_seconds();
-        for (const auto& s : r.samples) map_.add(s.cell, s.r, s.g, s.b, s.weight);
-        ++stats_.frames;
-        stats_.frames_without_floor += !r.floor_found;
-        stats_.floor_points += r.samples.size();
-        stats_.cloud.add(r.cloud);
-        if (scene_) {
-          const auto t3 = Clock::now();
-          scene_->floor.add(r.floor_world);
-          scene_->cloud.add(r.cloud_world);
-          scene_->octomap.insert(r.rays);
-          stats_.export_3d_seconds += seconds_since(t3);
-        }
-        stats_.frames_cpu_seconds += r.cpu_seconds + (thread_cpu_seconds() - cpu0);
-        if (progress) progress(++done);
-      });
+  auto merge = [&](const FrameResult& r) {
+    const double cpu0 = thread_cpu_seconds();
+    for (const auto& s : r.samples) map_.add(s.cell, s.r, s.g, s.b, s.weight);
+    ++stats_.frames;
+    stats_.frames_without_floor += !r.floor_found;
+    stats_.floor_points += r.samples.size();
+    stats_.cloud.add(r.cloud);
+    if (scene_) {
+      const auto t3 = Clock::now();
+      scene_->floor.add(r.floor_world);
+      scene_->cloud.add(r.cloud_world);
+      scene_->octomap.insert(r.rays);
+      stats_.export_3d_seconds += seconds_since(t3);
+    }
+    stats_.frames_cpu_seconds += r.cpu_seconds + (thread_cpu_seconds() - cpu0);
+    if (progress) progress(++done);
+  };
+  // Frames are processed in parallel and merged one at a time in frame order,
+  // so the map does not depend on the thread count; a few frames per thread
+  // in flight bound the memory.
+  const auto in_flight = 4 * static_cast<std::size_t>(parallel::current_threads());
+  parallel::ordered(jobs.size(), in_flight, [&](std::size_t i) -> parallel::Merge {
+    auto r = std::make_shared<const FrameResult>(process_frame(jobs[i], options_, map_));
+    return [&merge, r] { merge(*r); };
+  }, stop);
   stats_.frames_seconds += seconds_since(t0);
 }
 

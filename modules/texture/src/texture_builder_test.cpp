@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "slam/io/error.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "synthetic_floor.hpp"
 #include "test_support.hpp"
 
@@ -83,20 +84,17 @@ TEST(TextureBuilder, ReproducesTheSyntheticFloor) {
   EXPECT_EQ(back.rgb, img.rgb);
 }
 
-TEST(TextureBuilder, SameResultWithOneOrTwoThreads) {
+TEST(TextureBuilder, SameResultWithOneOrThreeThreads) {
   const auto dir = slam::test::temp_dir("texture");
   const auto jobs = write_run(dir, 8);
-  TextureOptions o;
-  o.threads = 1;
-  TextureBuilder one(area(), o);
-  one.add_frames(jobs);
-  o.threads = 2;
-  TextureBuilder two(area(), o);
-  two.add_frames(jobs);
+  TextureBuilder one(area(), TextureOptions{}), three(area(), TextureOptions{});
+  parallel::Arena(1).run([&] { one.add_frames(jobs); });
+  parallel::Arena(3).run([&] { three.add_frames(jobs); });
   std::vector<std::uint8_t> a1, a2;
-  EXPECT_EQ(one.map().image(&a1).rgb, two.map().image(&a2).rgb);
+  EXPECT_EQ(one.map().image(&a1).rgb, three.map().image(&a2).rgb);
   EXPECT_EQ(a1, a2);
-  EXPECT_EQ(one.stats().floor_points, two.stats().floor_points);
+  EXPECT_EQ(one.stats().floor_points, three.stats().floor_points);
+  EXPECT_EQ(three.stats().frames, jobs.size());
 }
 
 TEST(TextureBuilder, MissingImageNamesTheFile) {
@@ -105,7 +103,7 @@ TEST(TextureBuilder, MissingImageNamesTheFile) {
   jobs[1].rgb_path = dir + "/nope.png";
   TextureBuilder b(area(), TextureOptions{});
   try {
-    b.add_frames(jobs);
+    parallel::Arena(2).run([&] { b.add_frames(jobs); });  // thrown on a worker, caught here
     FAIL() << "expected InputError";
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("nope.png"), std::string::npos) << e.what();

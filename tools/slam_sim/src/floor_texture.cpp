@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <thread>
+
+#include "slam/parallel/parallel.hpp"
 
 namespace slam::sim {
 namespace {
@@ -29,7 +30,7 @@ Rgb hue_color(double h, double s, double v) {  // HSV -> RGB, h in [0, 1)
 
 }  // namespace
 
-FloorTexture make_floor_texture(const World& world, int threads) {
+FloorTexture make_floor_texture(const World& world) {
   const FloorStyle& s = world.floor;
   FloorTexture tex;
   tex.origin = world.lo;
@@ -67,11 +68,7 @@ FloorTexture make_floor_texture(const World& world, int threads) {
       }
     }
   };
-  const int n_threads = std::max(1, threads);
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n_threads; ++t)
-    pool.emplace_back(rows, tex.height * t / n_threads, tex.height * (t + 1) / n_threads);
-  for (auto& th : pool) th.join();
+  parallel::for_each(static_cast<std::size_t>(tex.height), [&](std::size_t r) { rows(static_cast<int>(r), static_cast<int>(r) + 1); });
 
   // Coloured patches (discs and rotated squares: stickers, rugs, stains), in
   // one seeded sequence so they land the same way every run.

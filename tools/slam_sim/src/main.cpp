@@ -9,6 +9,7 @@
 #include <string>
 
 #include "slam/io/error.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/sim/simulator.hpp"
 
 namespace {
@@ -72,7 +73,6 @@ int main(int argc, char** argv) {
   try {
     const auto scenario = slam::sim::load_scenario(ini, seed);
     slam::sim::SimOptions o;
-    o.threads = threads;
     if (tty) {
       o.progress = [](const std::string& stage, std::size_t done, std::size_t total) {
         if (total > 1) std::fprintf(stderr, "\rslam_sim: %s %zu/%zu   ", stage.c_str(), done, total);
@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
         std::fflush(stderr);
       };
     }
-    const auto s = slam::sim::simulate(scenario, out, o);
+    slam::sim::SimSummary s;
+    slam::parallel::Arena(threads).run([&] { s = slam::sim::simulate(scenario, out, o); });
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     for (const auto& w : s.warnings) std::fprintf(stderr, "slam_sim: warning: %s\n", w.c_str());
     if (!quiet) {

@@ -39,7 +39,7 @@ TEST(Raycast, BeamHitsWallAtKnownDistance) {
 
 TEST(Raycast, FloorPlaneIntersectionAndColour) {
   World w = one_wall();
-  const FloorTexture tex = make_floor_texture(w, 2);
+  const FloorTexture tex = make_floor_texture(w);
   const Scene s(w, &tex);
   const Hit h = s.cast({0, 0, 1}, {1, 0.5, -1}, 30);
   ASSERT_EQ(h.kind, HitKind::Floor);
@@ -63,7 +63,7 @@ TEST(Raycast, BoxesCylindersRampsAndGlass) {
   r.flat = 1;
   w.ramps.push_back(r);
   w.compute_bounds();
-  const FloorTexture tex = make_floor_texture(w, 1);
+  const FloorTexture tex = make_floor_texture(w);
   const Scene s(w, &tex);
   // Lidar height passes over the 0.3 m box; the camera sees its top from above.
   EXPECT_EQ(s.cast({0, 0, 0.5}, {1, 0, 0}, 30).kind, HitKind::Wall);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "slam/sim/parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 
 namespace slam::sim {
 namespace {
@@ -125,7 +125,7 @@ mrpt::poses::CPose3D lidar_pose(const TrueMotion& motion, const RobotOptions& ro
 }
 
 LidarData simulate_lidar(const Scene& scene, const TrueMotion& motion, const LidarOptions& o,
-                         const RobotOptions& robot, std::uint64_t seed, int threads) {
+                         const RobotOptions& robot, std::uint64_t seed) {
   std::mt19937_64 clock_rng(stream_seed(seed, "lidar/clock"));
   LidarData d;
   d.t = make_stamps(o.clock, motion.duration(), clock_rng);
@@ -137,7 +137,7 @@ LidarData simulate_lidar(const Scene& scene, const TrueMotion& motion, const Lid
     dirs[b] = {std::cos(a), std::sin(a), 0};
   }
   const std::uint64_t base = stream_seed(seed, "lidar");
-  parallel_for(k, threads, [&](std::size_t j) {
+  parallel::for_each(k, [&](std::size_t j) {
     // One generator per scan: the same draws whatever the thread count, and
     // every beam draws the same numbers whatever the settings.
     std::mt19937_64 rng(splitmix(base ^ splitmix(j)));

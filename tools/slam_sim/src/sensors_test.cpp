@@ -113,11 +113,11 @@ TEST(Sensors, RangeNoiseAndDropoutsMatchSettings) {
     const Scenario sc = scenario(kStill, "\n[lidar]\nrange_noise = " + std::to_string(noise) +
                                              "\ndropout = " + std::to_string(dropout) + "\n");
     const TrueMotion m = make_motion(sc);
-    const FloorTexture tex = make_floor_texture(sc.world, 2);
+    const FloorTexture tex = make_floor_texture(sc.world);
     const Scene scene(sc.world, &tex);
     LidarOptions o = sc.lidar;
     o.clock.end_early = m.duration() - 3;  // 3 s of scans is plenty
-    return simulate_lidar(scene, m, o, sc.robot, sc.seed, 2);
+    return simulate_lidar(scene, m, o, sc.robot, sc.seed);
   };
   const LidarData exact = run(0, 0.01), noisy = run(0.025, 0.01);
   ASSERT_EQ(exact.ranges.size(), noisy.ranges.size());

@@ -18,7 +18,7 @@
 #include "slam/io/tum.hpp"
 #include "slam/sim/floor_texture.hpp"
 #include "slam/sim/kinect_render.hpp"
-#include "slam/sim/parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/sim/raycast.hpp"
 #include "slam/sim/sensors.hpp"
 #include "slam/sim/trajectory.hpp"
@@ -189,7 +189,6 @@ std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderDat
 }  // namespace
 
 SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
-  const int threads = thread_count(opt.threads);
   auto progress = [&](const std::string& stage, std::size_t done, std::size_t total) {
     if (opt.progress) opt.progress(stage, done, total);
   };
@@ -222,7 +221,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   }
 
   progress("floor texture", 0, 1);
-  const FloorTexture floor = make_floor_texture(sc.world, threads);
+  const FloorTexture floor = make_floor_texture(sc.world);
   const Scene scene(sc.world, &floor);
 
   progress("encoders", 0, 1);
@@ -242,7 +241,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
                 true);
 
   progress("lidar", 0, 1);
-  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed, threads);
+  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed);
   sum.scans = lidar.t.size();
   io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
                 {{"angle_min", NpyArray::scalar(kLidarAngleMin)},
@@ -278,7 +277,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
     const std::size_t total = td.size() + tr.size();
     std::mutex m;
     std::size_t done = 0;
-    parallel_for(total, threads, [&](std::size_t f) {
+    parallel::for_each(total, [&](std::size_t f) {
       if (f < td.size()) {
         std::mt19937_64 rng(stream_seed(kseed, "disparity" + std::to_string(f)));
         const auto img = render_disparity(scene, sc.robot.kinect, motion.pose3d(td[f]), sc.kinect, rng);

@@ -11,6 +11,7 @@
 #include "slam/io/images.hpp"
 #include "slam/io/npz.hpp"
 #include "slam/io/tum.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/sim/floor_texture.hpp"
 #include "slam/sim/kinect_render.hpp"
 #include "slam/sim/sensors.hpp"
@@ -31,11 +32,11 @@ std::string read_all(const fs::path& p) {
   return s.str();
 }
 
-/// Generates the tiny room once per test binary run, per seed.
-std::string generate(const std::string& tag, long long seed = -1, const std::string& sensors = "") {
+/// Generates the tiny room once per test binary run, per seed, on `threads` threads (0: all cores).
+std::string generate(const std::string& tag, long long seed = -1, const std::string& sensors = "", int threads = 0) {
   const std::string dir = test::temp_dir(tag);
   test::write_file(dir + "/room.ini", test_worlds::room("", sensors));
-  simulate(load_scenario(dir + "/room.ini", seed), dir + "/out", {});
+  parallel::Arena(threads).run([&] { simulate(load_scenario(dir + "/room.ini", seed), dir + "/out", {}); });
   return dir + "/out";
 }
 
@@ -125,8 +126,8 @@ TEST(Simulator, NumpyReadsSameKeysDtypesShapesAsRealFiles) {
   }
 }
 
-TEST(Simulator, SameSeedSameBytesOtherSeedOtherNoise) {
-  const std::string a = generate("seed_a"), b = generate("seed_b"), c = generate("seed_c", 12345);
+TEST(Simulator, SameSeedSameBytesAnyThreadCountOtherSeedOtherNoise) {
+  const std::string a = generate("seed_a", -1, "", 1), b = generate("seed_b", -1, "", 3), c = generate("seed_c", 12345);
   std::size_t files = 0;
   for (const auto& e : fs::recursive_directory_iterator(a)) {
     if (!e.is_regular_file()) continue;
@@ -148,7 +149,7 @@ TEST(Simulator, BackProjectedFloorLiesFlatWithTrueColours) {
   test::write_file(dir + "/room.ini", test_worlds::room());
   const Scenario sc = load_scenario(dir + "/room.ini");
   const TrueMotion m = make_motion(sc);
-  const FloorTexture tex = make_floor_texture(sc.world, 2);
+  const FloorTexture tex = make_floor_texture(sc.world);
   const Scene scene(sc.world, &tex);
   const auto& k = sc.robot.kinect;
   const double t = 1.2;  // on the flat floor, facing along the room
@@ -204,7 +205,7 @@ TEST(Simulator, BadIniNamesFileSectionAndKey) {
     std::string ini, expect;
   };
   const std::vector<Case> cases = {
-      {test_worlds::room() + "\n[lidar]\nrange_noise = abc\n", "[lidar] range_noise: 'abc' is not a finite number"},
+      {test_worlds::room() + "\n[lidar]\nrange_noise = abc\n", "[lidar] range_noise: expected a finite number, got 'abc'"},
       {test_worlds::room() + "\n[lidar]\nrange_nosie = 0.1\n", "[lidar] range_nosie: unknown key"},
       {test_worlds::room() + "\n[lidr]\nx = 1\n", "unknown section [lidr]"},
       {test_worlds::room("[motion]\nwaypoints = 1 2 3\n"), "[motion] waypoints: expected at least two 'x y' pairs"},
@@ -225,9 +226,9 @@ TEST(Simulator, BadIniNamesFileSectionAndKey) {
   test::write_file(dir + "/bad.ini", cases[0].ini);
   std::string text;
   EXPECT_EQ(test::run(std::string(SLAM_SIM_EXE) + " --ini " + dir + "/bad.ini --out " + dir + "/o", &text), 1);
-  EXPECT_NE(text.find("range_noise: 'abc' is not a finite number"), std::string::npos) << text;
+  EXPECT_NE(text.find("range_noise: expected a finite number, got 'abc'"), std::string::npos) << text;
   EXPECT_NE(test::run(std::string(SLAM_SIM_EXE) + " --ini " + dir + "/missing.ini --out " + dir + "/o", &text), 0);
-  EXPECT_NE(text.find("missing.ini: scenario ini not found"), std::string::npos) << text;
+  EXPECT_NE(text.find("missing.ini: ini file not found"), std::string::npos) << text;
 }
 
 TEST(Simulator, ReplaysRealEncoderAndImuMotion) {

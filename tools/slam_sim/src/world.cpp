@@ -1,7 +1,5 @@
 #include "slam/sim/world.hpp"
 
-#include <mrpt/config/CConfigFile.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "slam/config/ini_file.hpp"
 #include "slam/io/error.hpp"
 
 namespace slam::sim {
@@ -54,48 +53,21 @@ double World::floor_height(V2 p) const {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-/// Strict reader over MRPT's CConfigFile: every value is parsed fully (a
-/// typo is an error, not a silent 0), inline ';'/'#' comments are removed,
-/// and keys never read are reported as unknown.
+/// The project's strict ini reader (config::IniFile) with the typed checks
+/// the scenario needs.
 class Ini {
  public:
-  explicit Ini(const std::string& path) : path_(path) {
-    if (!fs::is_regular_file(path)) io::fail(path, "scenario ini not found");
-    try {
-      cfg_ = std::make_unique<mrpt::config::CConfigFile>(path);
-    } catch (const std::exception& e) {
-      io::fail(path, std::string("cannot parse ini: ") + e.what());
-    }
-    check_duplicates();
-  }
+  explicit Ini(const std::string& path) : ini_(config::IniFile::read(path)), path_(path) {}
   const std::string& path() const { return path_; }
 
   [[noreturn]] void bad(const std::string& sec, const std::string& key, const std::string& what) const {
-    io::fail(path_, "[" + sec + "] " + key + ": " + what);
+    ini_.fail(sec, key, what);
   }
-  bool has(const std::string& sec, const std::string& key) const { return cfg_->keyExists(sec, key); }
-  std::vector<std::string> keys(const std::string& sec) {
-    std::vector<std::string> k;
-    if (cfg_->sectionExists(sec)) cfg_->getAllKeys(sec, k);
-    std::sort(k.begin(), k.end());
-    for (const auto& key : k) used_.insert(sec + "/" + key);
-    return k;
-  }
+  bool has(const std::string& sec, const std::string& key) const { return ini_.has(sec, key); }
+  std::vector<std::string> keys(const std::string& sec) { return ini_.keys(sec); }
   std::string str(const std::string& sec, const std::string& key, const std::string& def) {
-    used_.insert(sec + "/" + key);
-    if (!has(sec, key)) return def;
-    std::string v = cfg_->read_string(sec, key, "");
-    for (const char c : {';', '#'}) {
-      const auto p = v.find(c);
-      if (p != std::string::npos) v = v.substr(0, p);
-    }
-    return trim(v);
+    const std::string v = ini_.text(sec, key);
+    return has(sec, key) ? v : def;
   }
   double num(const std::string& sec, const std::string& key, double def) {
     const std::string v = str(sec, key, "");
@@ -127,10 +99,7 @@ class Ini {
   }
   bool boolean(const std::string& sec, const std::string& key, bool def) {
     const std::string v = str(sec, key, "");
-    if (v.empty()) return def;
-    if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
-    if (v == "false" || v == "0" || v == "no" || v == "off") return false;
-    bad(sec, key, "expected true or false, got '" + v + "'");
+    return v.empty() ? def : ini_.boolean(sec, key, v);
   }
   std::vector<double> numbers(const std::string& sec, const std::string& key, const std::string& text) const {
     std::vector<double> out;
@@ -153,58 +122,14 @@ class Ini {
     return v.empty() ? def : color(sec, key, v);
   }
   double parse_number(const std::string& sec, const std::string& key, const std::string& tok) const {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(tok, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used != tok.size() || !std::isfinite(v)) bad(sec, key, "'" + tok + "' is not a finite number");
-    return v;
+    return ini_.number(sec, key, tok);
   }
-
   /// Every section and key must be one this program reads.
-  void check_unused(const std::set<std::string>& sections) const {
-    std::vector<std::string> secs;
-    cfg_->getAllSections(secs);
-    for (const auto& s : secs) {
-      if (s.empty()) continue;
-      if (!sections.count(s)) io::fail(path_, "unknown section [" + s + "]");
-      std::vector<std::string> k;
-      cfg_->getAllKeys(s, k);
-      for (const auto& key : k)
-        if (!used_.count(s + "/" + key)) bad(s, key, "unknown key");
-    }
-  }
+  void check_unused(const std::set<std::string>& sections) const { ini_.check_all_read(sections); }
 
  private:
-  // MRPT keeps the last of repeated keys silently; a repeated wall name is
-  // almost always a copy-paste slip, so say so.
-  void check_duplicates() const {
-    std::ifstream in(path_);
-    std::string line, sec;
-    std::set<std::string> seen;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      line = trim(line);
-      if (line.empty() || line[0] == ';' || line[0] == '#' || line[0] == '@' || line.rfind("//", 0) == 0) continue;
-      if (line[0] == '[') {
-        sec = trim(line.substr(1, line.find(']') - 1));
-        continue;
-      }
-      const auto eq = line.find('=');
-      if (eq == std::string::npos) continue;
-      const std::string key = trim(line.substr(0, eq));
-      if (!seen.insert(sec + "/" + key).second)
-        io::fail(path_, "line " + std::to_string(n) + ": [" + sec + "] " + key + ": key given twice");
-    }
-  }
-
+  config::IniFile ini_;
   std::string path_;
-  std::unique_ptr<mrpt::config::CConfigFile> cfg_;
-  std::set<std::string> used_;
 };
 
 struct ShapeLine {

@@ -9,11 +9,19 @@
 namespace slam::odometry {
 
 struct OdometryOptions {
-  double meters_per_tick = 0.0022;  ///< wheel travel per encoder tick
-  double track_width = 0.476;       ///< m; yaw rate from the wheels where the IMU has no data
-  bool use_imu = true;              ///< yaw rate from the IMU z axis (else from the wheels)
-  double imu_cutoff_hz = 10.0;      ///< low-pass cut-off for the gyro; <= 0 disables
+  double meters_per_tick = 0.0022;
+  double track_width = 0.476;
+  bool use_imu = true;  ///< yaw rate from the IMU z axis (else from the wheels); set by the caller
+  double imu_cutoff_hz = 10.0;
 };
+
+/// OdometryOptions' ini keys ([odometry]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, OdometryOptions& o) {
+  k.add("meters_per_tick", o.meters_per_tick, "Wheel travel per encoder tick.");
+  k.add("track_width", o.track_width, "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
+  k.add("imu_cutoff_hz", o.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables.");
+}
 
 /// Motion over one encoder interval (t - dt, t].
 struct MotionStep {

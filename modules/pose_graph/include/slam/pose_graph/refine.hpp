@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "slam/pose_graph/refine_options.hpp"
+
 namespace slam::pose_graph {
 
 /// Pose-graph refinement of a 2-D lidar trajectory (Cartographer-like):
@@ -12,69 +14,6 @@ namespace slam::pose_graph {
 /// closures against frozen submaps found by a branch-and-bound correlative
 /// search, Levenberg-Marquardt graph optimisation (MRPT SPA) with rejection
 /// of closures that the optimised graph does not support.
-struct RefineOptions {
-  // Keyframes
-  double keyframe_distance = 0.20;       ///< m travelled (initial estimate) before a new keyframe
-  double keyframe_angle = 0.17;          ///< rad turned before a new keyframe (~10 deg)
-  // Scan points
-  double min_range = 0.10;               ///< m; shorter beams are ignored
-  double max_range = 30.0;               ///< m; longer beams (and "no return" codes) are ignored
-  double match_voxel = 0.10;             ///< m; scan points used for matching are thinned to this voxel
-  // Likelihood grids
-  double grid_resolution = 0.05;         ///< m per cell of the matching grids
-  double grid_sigma = 0.05;              ///< m; std-dev of the Gaussian around each map point
-  // Sequential (scan to local map) matching
-  int local_map_keyframes = 10;          ///< previous keyframes forming the local map
-  double local_linear_window = 0.30;     ///< m; +- search around the odometry prediction
-  double local_angular_window = 0.26;    ///< rad; +- search (~15 deg)
-  double local_angular_step = 0.0175;    ///< rad (~1 deg; the sub-cell refinement does the rest)
-  double local_prior_linear_sigma = 0.5; ///< m; soft pull towards the prediction (breaks ties in corridors)
-  double local_prior_angular_sigma = 0.35;  ///< rad
-  double local_prior_linear_sigma_odometry = 0.2;  ///< m; the same where the odometry predicts the motion
-  double local_min_score = 0.30;         ///< below: fall back to the odometry increment (weak edge)
-  double local_translation_weight = 0;   ///< per m; pull of the predicted pose on the sub-cell fit (0: none)
-  double local_rotation_weight = 0;      ///< per rad; (mean squared point residual + (w |d|)^2)
-  double odometry_agreement_xy = 0.10;   ///< m; odometry predicts the motion where it agrees with the estimate this well
-  double odometry_agreement_phi = 0.10;  ///< rad
-  double irregular_stamp_fraction = 0.3; ///< stamps closer than this times the median gap to a neighbour's do not pull
-  // Submaps for loop closure (frozen, in the frame of their first keyframe)
-  int submap_keyframes = 20;             ///< keyframes per submap; submaps start every half of this
-  // Loop closure
-  int loop_every = 3;                    ///< search closures for every n-th keyframe
-  double loop_search_radius = 6.0;       ///< m; submap centres nearer than this are candidates
-  int loop_max_candidates = 3;           ///< nearest candidate submaps tried per keyframe
-  int loop_min_gap = 60;                 ///< keyframes between the submap's last keyframe and the query
-  double loop_linear_window = 2.0;       ///< m; +- search around the current estimate
-  double loop_gate_xy = 0.5;             ///< m; the window is also limited to gate_xy + gate_per_m * path length
-  double loop_gate_per_m = 0.10;         ///< since the submap: larger corrections are implausible (look-alike places)
-  double loop_angular_window = 0.35;     ///< rad; +- search (~20 deg)
-  double loop_angular_step = 0.0175;     ///< rad
-  int loop_branch_depth = 6;             ///< branch-and-bound levels (top step 2^depth cells)
-  int loop_cached_submaps = 24;          ///< submap grids kept in memory (rebuilt when needed again)
-  double loop_min_score = 0.55;          ///< mean likelihood of the scan points to accept a closure
-  double loop_min_eigen_ratio = 0.10;    ///< min/max eigenvalue of the translation information (rejects corridors)
-  int loop_confirm_keyframes = 20;       ///< a closure needs a consistent second one within this many keyframes
-  double loop_confirm_xy = 0.25;         ///< m; agreement required between the two
-  double loop_confirm_phi = 0.05;        ///< rad (~3 deg)
-  // Graph
-  double sequential_sigma_xy = 0.02;     ///< m; sequential edge std-dev
-  double sequential_sigma_phi = 0.0087;  ///< rad
-  double odometry_sigma_xy = 0.10;       ///< m; edge when scan matching failed
-  double odometry_sigma_phi = 0.05;      ///< rad
-  double loop_sigma_xy = 0.05;           ///< m; loop-closure edge std-dev
-  double loop_sigma_phi = 0.0175;        ///< rad
-  double outlier_xy = 0.30;              ///< m; closures with a larger residual after optimising are dropped
-  double outlier_phi = 0.09;             ///< rad (~5 deg)
-  int optimize_every = 20;               ///< min keyframes between optimisations triggered by new closures
-  double optimize_growth = 0.05;         ///< ... and at least this fraction of the keyframes so far
-  int optimizer_iterations = 10;         ///< Levenberg-Marquardt iterations per optimisation while mapping
-  int final_optimizer_iterations = 30;   ///< ... and for the final one
-  int rejection_rounds = 3;              ///< re-solves dropping inconsistent closures, while mapping (final: 20)
-  // Non-keyframe scans
-  bool refine_non_keyframes = true;      ///< match each non-keyframe scan against its keyframes' map (else follow the keyframe)
-  int threads = 2;                       ///< worker threads (results do not depend on it)
-};
-
 struct RefineStats {
   std::size_t scans = 0;
   std::size_t keyframes = 0;
@@ -98,7 +37,7 @@ struct RefineStats {
 /// up with its neighbours'. Returns one refined pose per
 /// scan, in the frame of the initial estimate (the first keyframe is fixed).
 /// Null scans are allowed (they follow their keyframe). Deterministic: the
-/// result does not depend on `threads`. Throws std::invalid_argument when the
+/// result does not depend on the thread count (slam::parallel, the caller's arena). Throws std::invalid_argument when the
 /// sizes differ.
 std::vector<mrpt::poses::CPose2D> refine_trajectory(
     const std::vector<mrpt::poses::CPose2D>& poses,

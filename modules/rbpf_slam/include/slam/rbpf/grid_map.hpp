@@ -27,6 +27,9 @@ class GridMap {
   static constexpr int kTileSize = 1 << kTileBits;  ///< cells per tile side
   static constexpr double kScale = 100.0;           ///< int16 units per log-odds unit
   using Tile = std::array<std::int16_t, kTileSize * kTileSize>;
+  /// Tile-table size beyond which reserve() throws std::length_error (4 M
+  /// tiles: 3.3 km square at 5 cm, a 64 MB table per map).
+  static constexpr double kMaxTiles = 4.0 * 1024 * 1024;
 
   explicit GridMap(double resolution = 0.05);
 
@@ -48,7 +51,8 @@ class GridMap {
     return tiles_[static_cast<std::size_t>(ty) * ntx_ + tx].get();
   }
 
-  /// Makes room for cells [cx0, cx1] x [cy0, cy1] (grows the table; tiles stay unallocated).
+  /// Makes room for cells [cx0, cx1] x [cy0, cy1] (grows the table; tiles stay
+  /// unallocated). Throws std::length_error beyond kMaxTiles.
   void reserve(int cx0, int cy0, int cx1, int cy1);
   /// Adds delta to cells cx0..cx1-1 of row cy, clamped to [lo, hi].
   void add_span(int cy, int cx0, int cx1, int delta, int lo, int hi);

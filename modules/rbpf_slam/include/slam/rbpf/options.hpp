@@ -1,52 +1,87 @@
 #pragma once
+#include <cstdint>
 #include <string>
 
 namespace slam::rbpf {
 
 /// Occupancy grid: log-odds per cell, updated by ray casting each scan.
 struct MapOptions {
-  double resolution = 0.05;     ///< m per cell
-  double hit_logodds = 0.9;     ///< added to a cell holding a beam end point
-  double miss_logodds = -0.4;   ///< added to cells a beam passes through
-  double min_logodds = -2.0;    ///< clamp: how free a cell can get (keeps the map able to change)
-  double max_logodds = 3.5;     ///< clamp: how occupied a cell can get
-  double min_range = 0.1;       ///< m; shorter returns are treated as invalid
-  double max_range = 30.0;      ///< m; longer returns clear free space up to here but add no hit
-  double invalid_clear_range = 0.0;  ///< m; invalid / no-return beams clear free space this far (0 = not at all)
-  /// m; no beam clears free space farther than this (0 = up to max_range). The
-  /// matcher reads only occupied evidence, so far free space only shapes the
-  /// map image; the fill cost grows with the square of this range.
-  double max_clear_range = 0.0;
+  double resolution = 0.05;
+  double hit_logodds = 0.9, miss_logodds = -0.4;
+  double min_logodds = -2.0, max_logodds = 3.5;
+  double min_range = 0.1, max_range = 30.0;
+  double invalid_clear_range = 0.0, max_clear_range = 0.0;
 };
 
-/// Correlation scan matcher over a grid of (dx, dy, dtheta) offsets.
+/// Correlation scan matcher over a grid of (dx, dy, dtheta) offsets, then refinement.
 struct MatchOptions {
-  double beam_min_spacing = 0.1;  ///< m; beams whose end points are closer than this to the last kept one are skipped
-  int beam_stride = 1;            ///< use at most every n-th beam
-  double max_range = 20.0;        ///< m; longer beams are not used for matching (far points are noisy)
-  double search_xy = 0.1;         ///< m; translation window (+-), searched in whole cells
-  double search_theta = 0.03;     ///< rad; rotation window (+-)
-  double theta_step = 0.015;      ///< rad; rotation step of the window (the refinement resolves finer)
-  bool blur = true;               ///< correlate with a 3x3-blurred map so near misses still count
-  double beam_gain = 1.0;         ///< grid stage: log-likelihood of one beam ending in a fully occupied cell
-  int refine_iterations = 3;      ///< Gauss-Newton steps (scan_matching::refine_pose) refining the best grid node below one cell
-  double beam_sigma = 0.3;        ///< refinement: std of (1 - evidence) per end point; smaller = sharper likelihood
+  double beam_min_spacing = 0.1;
+  int beam_stride = 1;
+  double max_range = 20.0;
+  double search_xy = 0.1, search_theta = 0.03, theta_step = 0.015;
+  bool blur = true;
+  double beam_gain = 1.0;
+  int refine_iterations = 3;
+  double beam_sigma = 0.3;
 };
 
 struct RbpfOptions {
-  int particles = 100;          ///< number of particles
-  unsigned long long seed = 1;  ///< random seed: same seed, same result (for any thread count)
-  int threads = 0;              ///< worker threads over particles; 0 = all cores
-  bool single_map = false;      ///< the source report's method: one shared map, updated from the best particle
-  double update_distance = 0.1;   ///< m of odometry travel before a filter update (pure odometry in between)
-  double update_angle = 0.05;     ///< rad of odometry rotation before a filter update
-  bool improved_proposal = true;  ///< sample from a Gaussian fitted to the score surface (else jump to its best offset)
-  double temperature = 10.0;      ///< weights use log-likelihood / temperature (the proposal the full one): one bad scan cannot collapse the filter
-  double resample_threshold = 0.5;   ///< resample when ESS < this fraction of the particle count
-  std::string resampling = "systematic";  ///< systematic | stratified
-  std::string online_estimate = "best";   ///< trajectory_online: best particle or weighted mean at each stamp
+  int particles = 100;
+  std::uint64_t seed = 1;
+  bool single_map = false;
+  double update_distance = 0.1, update_angle = 0.05;
+  bool improved_proposal = true;
+  double temperature = 10.0;
+  double resample_threshold = 0.5;
+  std::string resampling = "systematic";
+  std::string online_estimate = "best";
   MapOptions map;
   MatchOptions match;
 };
+
+// The ini keys of the structs above ([slam]), each with its one line of doc;
+// the defaults are the members' initialisers.
+template <class Keys>
+void declare_options(Keys& k, MapOptions& o) {
+  k.add("resolution", o.resolution, "Map cell size (m).");
+  k.add("hit_logodds", o.hit_logodds, "Log-odds added to a cell holding a beam end point.");
+  k.add("miss_logodds", o.miss_logodds, "Log-odds added to cells a beam passes through.");
+  k.add("min_logodds", o.min_logodds, "Lower clamp of a cell's log-odds (keeps the map able to change).");
+  k.add("max_logodds", o.max_logodds, "Upper clamp of a cell's log-odds.");
+  k.add("min_range", o.min_range, "Shorter returns are invalid (m).");
+  k.add("max_range", o.max_range, "Longer returns clear free space up to here but add no hit (m).");
+  k.add("invalid_clear_range", o.invalid_clear_range, "Invalid / no-return beams clear free space this far (m); 0 = not at all.");
+  k.add("max_clear_range", o.max_clear_range, "No beam clears free space farther than this (m); 0 = up to max_range. Scan matching reads only occupied cells, so this trades far free space in the map image for map-update time.");
+}
+
+template <class Keys>
+void declare_options(Keys& k, MatchOptions& o) {
+  k.add("match_beam_spacing", o.beam_min_spacing, "Scan matching: min spacing of used end points (m).");
+  k.add("match_beam_stride", o.beam_stride, "Scan matching: use at most every n-th beam.");
+  k.add("match_max_range", o.max_range, "Scan matching: ignore longer beams (m; far points are noisy).");
+  k.add("search_xy", o.search_xy, "Scan matching: translation window +- (m), searched in whole cells.");
+  k.add("search_theta", o.search_theta, "Scan matching: rotation window +- (rad).");
+  k.add("theta_step", o.theta_step, "Scan matching: rotation step (rad; the refinement resolves finer).");
+  k.add("blur", o.blur, "Scan matching: correlate with a 3x3-blurred map so near misses still count.");
+  k.add("beam_gain", o.beam_gain, "Grid stage: log-likelihood of a beam ending in an occupied cell.");
+  k.add("refine_iterations", o.refine_iterations, "Gauss-Newton refinement steps below one cell (0 = grid only).");
+  k.add("beam_sigma", o.beam_sigma, "Refinement: std of (1 - evidence) per end point; smaller = sharper likelihood.");
+}
+
+template <class Keys>
+void declare_options(Keys& k, RbpfOptions& o) {
+  k.add("particles", o.particles, "Number of particles.");
+  k.add("seed", o.seed, "Random seed; the same seed gives the same result for any thread count.");
+  k.add("single_map", o.single_map, "The source report's method: one shared map updated from the best particle (else one map per particle).");
+  k.add("update_distance", o.update_distance, "Odometry travel (m) before a filter update (pure odometry in between).");
+  k.add("update_angle", o.update_angle, "Odometry rotation (rad) before a filter update.");
+  k.add("improved_proposal", o.improved_proposal, "Sample from the Gaussian fitted to the scan-match surface (else jump to its best offset).");
+  k.add("temperature", o.temperature, "Weights use log-likelihood / temperature (the proposal the full one): one bad scan cannot collapse the filter.");
+  k.add("resample_threshold", o.resample_threshold, "Resample when ESS < this fraction of the particles.");
+  k.choice("resampling", o.resampling, {"systematic", "stratified"}, "Resampling scheme.");
+  k.choice("online_estimate", o.online_estimate, {"best", "mean"}, "trajectory_online.tum: best particle or weighted mean at each stamp.");
+  declare_options(k, o.map);
+  declare_options(k, o.match);
+}
 
 }  // namespace slam::rbpf

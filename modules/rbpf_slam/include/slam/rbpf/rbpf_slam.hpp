@@ -45,7 +45,8 @@ struct FilterStats {
 /// its own map, samples from a Gaussian fitted to the local score surface
 /// (improved proposal), is weighted by that surface's normaliser, the set is
 /// resampled when the ESS drops, and every particle's map integrates the scan.
-/// Results do not depend on the thread count.
+/// Particles run in parallel (slam::parallel, the caller's arena); results
+/// do not depend on the thread count.
 class RbpfSlam {
  public:
   RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& noise);
@@ -94,7 +95,6 @@ class RbpfSlam {
   RbpfOptions options_;
   odometry::MotionNoise noise_;
   ProposalMatcher matcher_;
-  int threads_;
   std::vector<Particle> particles_;
   GridMap shared_map_;  // single_map mode
   std::vector<double> stamps_;

@@ -10,18 +10,23 @@
 namespace slam::texture {
 
 struct FloorOptions {
-  /// ransac: fit the floor plane per frame in the body frame (stays right
-  /// on ramps, where the robot and its camera tilt with the floor);
-  /// height: keep points with |world z| < height_threshold (the report's method).
   std::string method = "ransac";
-  double height_threshold = 0.05;  ///< m, height method
-  double band = 0.15;              ///< m; ransac fits only points with |body z| < band
-  double distance = 0.02;          ///< m; inlier distance to the fitted plane
-  double max_tilt_deg = 15.0;      ///< plane normal within this angle of body z
-  int iterations = 200;            ///< RANSAC iterations
-  int fit_sample = 3000;           ///< at most this many band points feed the fit (inliers use all)
-  int min_inliers = 200;           ///< fewer: no floor in this frame
+  double height_threshold = 0.05;
+  double band = 0.15, distance = 0.02, max_tilt_deg = 15.0;
+  int iterations = 200;    ///< RANSAC iterations
+  int fit_sample = 3000;   ///< at most this many band points feed the fit (inliers use all)
+  int min_inliers = 200;   ///< fewer: no floor in this frame
 };
+
+/// FloorOptions' ini keys ([texture]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, FloorOptions& o) {
+  k.choice("floor_method", o.method, {"ransac", "height"}, "ransac: fit the floor plane per frame in the body frame (right on ramps, where the camera tilts with the floor); height: |world z| < height_threshold (the report's method).");
+  k.add("height_threshold", o.height_threshold, "Height method: floor points have |z| below this (m).");
+  k.add("ransac_band", o.band, "RANSAC fits points with |body z| below this (m).");
+  k.add("ransac_distance", o.distance, "RANSAC inlier distance to the plane (m).");
+  k.add("ransac_max_tilt_deg", o.max_tilt_deg, "Floor plane normal within this of body z.");
+}
 
 /// The plane n . p + d = 0 (|n| = 1, n_z > 0), in the body frame.
 struct FloorPlane {

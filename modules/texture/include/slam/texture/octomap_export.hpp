@@ -11,10 +11,17 @@
 namespace slam::texture {
 
 struct OctomapOptions {
-  double resolution = 0.05;  ///< m, leaf size of both trees
-  double max_range = 5.0;    ///< m; camera rays are cut here (their end is then free space, not occupied)
-  double lidar_max_range = 10.0;  ///< m; the same for lidar rays
+  double resolution = 0.05;
+  double max_range = 5.0, lidar_max_range = 10.0;
 };
+
+/// OctomapOptions' ini keys ([texture]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, OctomapOptions& o) {
+  k.add("octomap_resolution", o.resolution, "Leaf size (m) of map.bt and map_color.ot.");
+  k.add("octomap_max_range", o.max_range, "Camera rays are cut at this range (m; their end is then free space, not occupied).");
+  k.add("octomap_lidar_max_range", o.lidar_max_range, "Lidar rays are cut at this range (m).");
+}
 
 /// One camera frame's ray casting (the costly part of an octree update), done
 /// on any thread by cast_camera_rays and applied in frame order by insert().

@@ -16,10 +16,17 @@ struct ColorPoint {
 };
 
 struct CloudOptions {
-  int stride = 2;           ///< use every stride-th pixel in both directions (bounds the work)
-  double min_depth = 0.4;   ///< m; nearer readings are dropped
-  double max_depth = 5.0;   ///< m; farther readings (noisy, coarse) are dropped
+  int stride = 2;
+  double min_depth = 0.4, max_depth = 5.0;
 };
+
+/// CloudOptions' ini keys ([texture]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, CloudOptions& o) {
+  k.add("stride", o.stride, "Use every n-th depth pixel in both directions (bounds the work).");
+  k.add("min_depth", o.min_depth, "Depth readings nearer than this (m) are dropped.");
+  k.add("max_depth", o.max_depth, "Depth readings farther than this (m; noisy, coarse) are dropped.");
+}
 
 /// Why pixels were dropped, for the run summary.
 struct CloudStats {

@@ -24,16 +24,24 @@ struct TextureOptions {
   KinectModel kinect;
   CloudOptions cloud;
   FloorOptions floor;
-  /// Samples weigh 1/depth^2: near views are sharper and their registration
-  /// and pose errors move them less. false: plain running mean.
   bool weight_by_distance = true;
-  int threads = 2;  ///< worker threads over frames (results merged in frame order)
-  /// Also gather floor.pcd / cloud.pcd / map.bt / map_color.ot. Off costs nothing.
-  bool export_3d = false;
-  double voxel_leaf = 0.02;  ///< m, VoxelGrid leaf of the exported clouds
+  bool export_3d = false;  ///< off costs nothing
+  double voxel_leaf = 0.02;
   OctomapOptions octomap;
-  int lidar_scan_step = 5;  ///< every n-th lidar scan goes into map.bt (ray casting is costly)
+  int lidar_scan_step = 5;
 };
+
+/// TextureOptions' ini keys ([texture]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, TextureOptions& o) {
+  declare_options(k, o.cloud);
+  declare_options(k, o.floor);
+  k.add("weight_by_distance", o.weight_by_distance, "Weigh colour samples by 1/depth^2 (near views are sharper, pose errors move them less); false = plain mean.");
+  k.add("export_3d", o.export_3d, "Also write floor.pcd, cloud.pcd, map.bt and map_color.ot.");
+  k.add("voxel_leaf", o.voxel_leaf, "VoxelGrid leaf (m) of floor.pcd and cloud.pcd.");
+  declare_options(k, o.octomap);
+  k.add("lidar_scan_step", o.lidar_scan_step, "Every n-th lidar scan goes into map.bt (ray casting is costly).");
+}
 
 struct TextureStats {
   std::size_t frames = 0;               ///< frames textured
@@ -46,17 +54,18 @@ struct TextureStats {
   double frames_cpu_seconds = 0;        ///< CPU time of add_frames summed over its threads (decode, fit, merge)
 };
 
-/// Textures the floor from RGB-D frames: per frame (in parallel) load the
-/// images, back-project, pick the floor, move it to the world; then merge
-/// frame by frame in order into the texture map (and the 3-D exports), so
-/// the result does not depend on the thread count.
+/// Textures the floor from RGB-D frames: per frame (in parallel, on the
+/// caller's slam::parallel arena) load the images, back-project, pick the
+/// floor, move it to the world; then merge frame by frame in order into the
+/// texture map (and the 3-D exports), so the result does not depend on the
+/// thread count.
 class TextureBuilder {
  public:
   TextureBuilder(const io::GeoRef& geo, const TextureOptions& options);
   ~TextureBuilder();
 
   /// Throws io::InputError naming the image for unreadable or mis-sized images.
-  /// `progress(done)` runs on the calling thread; a set `stop` ends early.
+  /// `progress(done)` runs with the in-order merge, one call at a time; a set `stop` ends early.
   void add_frames(const std::vector<FrameJob>& jobs, const std::function<void(std::size_t)>& progress = {},
                   const std::atomic<bool>* stop = nullptr);
   /// Lidar endpoints at each scan's own pose (trajectory + scan sensorPose) into map.bt.

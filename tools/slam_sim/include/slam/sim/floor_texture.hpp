@@ -28,7 +28,7 @@ struct FloorTexture {
 };
 
 /// Renders the procedural floor of `world` (deterministic from its floor
-/// seed, independent of `threads`) over the world's bounds.
-FloorTexture make_floor_texture(const World& world, int threads);
+/// seed, independent of the thread count) over the world's bounds.
+FloorTexture make_floor_texture(const World& world);
 
 }  // namespace slam::sim

@@ -49,7 +49,7 @@ struct LidarData {
 /// Lidar pose = body pose (3-D, tilted on ramps) composed with the mounting.
 mrpt::poses::CPose3D lidar_pose(const TrueMotion& motion, const RobotOptions& robot, double t);
 LidarData simulate_lidar(const Scene& scene, const TrueMotion& motion, const LidarOptions& o,
-                         const RobotOptions& robot, std::uint64_t seed, int threads);
+                         const RobotOptions& robot, std::uint64_t seed);
 
 /// MRPT pose as a fast rigid transform.
 Rigid to_rigid(const mrpt::poses::CPose3D& p);

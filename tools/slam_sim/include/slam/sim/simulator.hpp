@@ -8,8 +8,8 @@
 
 namespace slam::sim {
 
+/// Runs on the caller's slam::parallel arena; the files do not depend on its thread count.
 struct SimOptions {
-  int threads = 0;  ///< 0 = all cores
   /// Called as work progresses: stage name, items done, items in the stage.
   std::function<void(const std::string& stage, std::size_t done, std::size_t total)> progress;
 };
