@@ -7,6 +7,7 @@ config::OptionTable AppConfig::table() {
   t.add_section("input", "What to read.", input);
   t.add_section("robot", "Sensor mounting on the robot body (x forward, y left, z up; metres, radians).", robot);
   t.add_section("carmen", "CARMEN logs only.", carmen);
+  t.add_section("rosbag", "ROS bags only (input.format = rosbag): ROS 1 .bag, or a ROS 2 sqlite3 bag (folder, metadata.yaml or .db3).", rosbag);
   t.add_section("odometry", "Encoders + IMU to motion (ECE276A).", odometry);
   t.add_section("motion_noise", "Odometry noise of the particle filter's prediction.", motion_noise);
   t.section("output", "Where results go.").path("dir", output.dir, "Output folder (created; --out overrides).");

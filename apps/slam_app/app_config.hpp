@@ -5,6 +5,7 @@
 #include "slam/config/option_table.hpp"
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "rosbag_input.hpp"
 #include "slam_stage.hpp"
 #include "texture_stage.hpp"
 
@@ -20,11 +21,11 @@ struct InputOptions {
 
 template <class Keys>
 void declare_options(Keys& k, InputOptions& o) {
-  k.choice("format", o.format, {"ece276a", "carmen", "rawlog"}, "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz) or an MRPT .rawlog.");
+  k.choice("format", o.format, {"ece276a", "carmen", "rawlog", "rosbag"}, "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz), an MRPT .rawlog, or a ROS bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3).");
   k.path("path", o.path, "ECE276A: folder with Encoders<N>.npz etc.; otherwise the log file. Relative to the ini file (relative to the working directory when given with --set).", true);
   k.add("dataset", o.dataset, "ECE276A data set number <N> in the file names.");
   k.add("use_lidar", o.use_lidar, "Read the lidar (false: dead reckoning only).");
-  k.add("use_imu", o.use_imu, "ECE276A: read the IMU and take the yaw rate from its gyro.");
+  k.add("use_imu", o.use_imu, "ECE276A and ROS bags: read the IMU and take the yaw rate from its gyro.");
   k.add("use_camera", o.use_camera, "Read the RGB-D frames and build the floor texture map.");
   k.add("max_seconds", o.max_seconds, "Process only this many seconds from the start; 0 = all.");
 }
@@ -66,6 +67,7 @@ struct AppConfig {
   InputOptions input;
   RobotOptions robot;
   CarmenInputOptions carmen;
+  RosbagInputOptions rosbag;
   odometry::OdometryOptions odometry;
   odometry::MotionNoise motion_noise;
   OutputOptions output;

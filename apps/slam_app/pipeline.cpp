@@ -12,6 +12,7 @@
 #include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
 #include "slam/io/rawlog.hpp"
+#include "slam/io/rosbag.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
@@ -59,6 +60,16 @@ io::SensorLog load_log(const AppConfig& c) {
     o.laser_y = c.robot.lidar_y;
     o.laser_yaw = c.robot.lidar_yaw;
     return io::load_carmen(o);
+  }
+  if (c.input.format == "rosbag") {
+    io::RosbagOptions o = c.rosbag.bag;
+    o.path = c.input.path;
+    o.imu = c.input.use_imu;
+    o.laser_x = c.robot.lidar_x;
+    o.laser_y = c.robot.lidar_y;
+    o.laser_z = c.robot.lidar_z;
+    o.laser_yaw = c.robot.lidar_yaw;
+    return io::load_rosbag(o);
   }
   return io::load_rawlog(c.input.path);
 }
@@ -120,7 +131,10 @@ void Pipeline::run() {
     }
   } else {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
-    dead_reckoning = odometry::odometry_at_scans(log, c.carmen.odometry == "odom", c.carmen.repair_reversing);
+    const bool bag = c.input.format == "rosbag";
+    dead_reckoning = odometry::odometry_at_scans(log, bag || c.carmen.odometry == "odom",
+                                                 bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
+                                                 bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }

@@ -3,15 +3,25 @@
 #include <string>
 
 #include "slam/io/error.hpp"
+#include "slam/odometry/imu_heading.hpp"
 
 namespace slam::odometry {
 
-std::vector<TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing) {
+std::vector<TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing, bool use_imu,
+                                         double imu_cutoff_hz) {
   std::size_t repaired = 0;
-  const auto reports = from_odometry_observations(log, repair_reversing, &repaired);
+  auto reports = from_odometry_observations(log, repair_reversing, &repaired);
   if (repaired > 0)
     log.warnings.push_back(log.source + ": " + std::to_string(repaired) +
                            " odometry increments moved forward while the velocity was negative; reversed them");
+  if (use_imu && !log.imu.empty() && reports.size() >= 2) {
+    std::size_t fallback = 0;
+    reports = with_imu_heading(reports, log.imu, imu_cutoff_hz, &fallback);
+    if (fallback > 0)
+      log.warnings.push_back(log.source + ": " + std::to_string(fallback) + " of " +
+                             std::to_string(reports.size() - 1) +
+                             " odometry intervals lie outside the IMU's samples; their heading is the odometry's");
+  }
   std::vector<TimedPose> out;
   out.reserve(log.scans.size());
   const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());

@@ -20,7 +20,7 @@ template <class Keys>
 void declare_options(Keys& k, OdometryOptions& o) {
   k.add("meters_per_tick", o.meters_per_tick, "Wheel travel per encoder tick.");
   k.add("track_width", o.track_width, "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
-  k.add("imu_cutoff_hz", o.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables.");
+  k.add("imu_cutoff_hz", o.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables. Also for a ROS bag's IMU.");
 }
 
 /// Motion over one encoder interval (t - dt, t].
