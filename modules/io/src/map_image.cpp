@@ -61,14 +61,18 @@ void draw_points(ColorImage& image, const GeoRef& geo, const std::vector<std::pa
 }
 
 void write_map_yaml(const std::string& yaml_path, const std::string& image_file, const GeoRef& geo,
-                    double occupied_thresh, double free_thresh, bool negate) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: %d\noccupied_thresh: %.3f\n"
-                "free_thresh: %.3f\n",
-                image_file.c_str(), geo.resolution, geo.origin_x, geo.origin_y, negate ? 1 : 0, occupied_thresh,
-                free_thresh);
-  write_text_file(yaml_path, buf);
+                    const MapYaml& o) {
+  std::string text = o.comment.empty() ? "" : "# " + o.comment + "\n";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\n", image_file.c_str(),
+                geo.resolution, geo.origin_x, geo.origin_y);
+  text += buf;
+  if (o.thresholds) {
+    std::snprintf(buf, sizeof buf, "negate: 0\noccupied_thresh: %.3f\nfree_thresh: %.3f\n", kOccupiedThreshold,
+                  kFreeThreshold);
+    text += buf;
+  }
+  write_text_file(yaml_path, text);
 }
 
 }  // namespace slam::io

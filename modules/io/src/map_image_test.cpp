@@ -46,3 +46,22 @@ TEST(MapImage, DrawsWhereTheWorldPointIs) {
   EXPECT_NE(yaml.find("image: m.pgm"), std::string::npos);
   EXPECT_NE(yaml.find("origin: [0.000000, 0.000000, 0.0]"), std::string::npos);
 }
+
+TEST(MapYaml, OneWriterForOccupancyAndColourMaps) {
+  io::GeoRef g;
+  g.resolution = 0.05;
+  g.origin_x = -1.25;
+  g.origin_y = 2.5;
+  const auto dir = test::temp_dir("map_yaml");
+  auto read = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  io::write_map_yaml(dir + "/map.yaml", "map.pgm", g);
+  EXPECT_EQ(read(dir + "/map.yaml"),
+            "image: map.pgm\nresolution: 0.050000\norigin: [-1.250000, 2.500000, 0.0]\nnegate: 0\n"
+            "occupied_thresh: 0.650\nfree_thresh: 0.196\n");
+  io::write_map_yaml(dir + "/t.yaml", "t.png", g, {"colour, alpha 0 = unseen", false});
+  EXPECT_EQ(read(dir + "/t.yaml"), "# colour, alpha 0 = unseen\nimage: t.png\nresolution: 0.050000\n"
+                                   "origin: [-1.250000, 2.500000, 0.0]\n");
+}

@@ -59,14 +59,8 @@ void TextureMap::write(const std::string& png_path, const std::string& yaml_path
   const auto img = image(&alpha);
   io::write_color_png(png_path, img, &alpha);
   // map_server keys, so tools that overlay maps read it; the comment says what the alpha means.
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "# floor texture (RGBA): mean colour per cell, alpha 0 = never seen; same grid as the occupancy map\n"
-                "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
-                "free_thresh: 0.196\n",
-                std::filesystem::path(png_path).filename().string().c_str(), geo_.resolution, geo_.origin_x,
-                geo_.origin_y);
-  io::write_text_file(yaml_path, buf);
+  io::write_map_yaml(yaml_path, std::filesystem::path(png_path).filename().string(), geo_,
+                     {"floor texture (RGBA): mean colour per cell, alpha 0 = never seen; same grid as the occupancy map"});
 }
 
 }  // namespace slam::texture

@@ -14,6 +14,7 @@
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/io/map_image.hpp"
 #include "slam/io/npz.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/sim/floor_texture.hpp"
@@ -33,6 +34,13 @@ std::vector<double> absolute(const std::vector<double>& t, double t0) {
   std::vector<double> out(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) out[i] = t0 + t[i];
   return out;
+}
+
+io::GeoRef geo_ref(double resolution, V2 origin) {
+  io::GeoRef g;
+  g.resolution = resolution;
+  g.origin_x = origin.x, g.origin_y = origin.y;
+  return g;
 }
 
 std::string num(double v) {
@@ -111,14 +119,6 @@ std::vector<std::uint8_t> occupancy(const World& w, V2 start, int& width, int& h
   return img;
 }
 
-void write_map_yaml(const std::string& path, const std::string& image, double res, V2 origin, bool occupancy_map,
-                    const std::string& comment) {
-  std::string y = "# " + comment + "\n";
-  y += "image: " + image + "\nresolution: " + num(res) + "\norigin: [" + num(origin.x) + ", " + num(origin.y) +
-       ", 0.0]\n";
-  if (occupancy_map) y += "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  io::write_text_file(path, y);
-}
 
 std::vector<io::TumPose> poses_at(const TrueMotion& m, const std::vector<double>& t, double t0) {
   std::vector<io::TumPose> out;
@@ -316,8 +316,8 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   int ow = 0, oh = 0;
   const auto occ = occupancy(sc.world, {start.x(), start.y()}, ow, oh);
   io::write_gray_image((gt / "occupancy.png").string(), ow, oh, occ);
-  write_map_yaml((gt / "occupancy.yaml").string(), "occupancy.png", sc.world.occupancy_resolution, sc.world.lo, true,
-                 "true occupancy (ROS map_server): black occupied, white free (reachable), grey unknown");
+  io::write_map_yaml((gt / "occupancy.yaml").string(), "occupancy.png", geo_ref(sc.world.occupancy_resolution, sc.world.lo),
+                     {"true occupancy (ROS map_server): black occupied, white free (reachable), grey unknown"});
   io::ColorImage tex;
   tex.width = floor.width;
   tex.height = floor.height;
@@ -326,8 +326,8 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   for (int r = 0; r < floor.height; ++r)
     std::copy_n(&floor.rgb[r * row], row, &tex.rgb[(floor.height - 1 - r) * row]);
   io::write_color_png((gt / "floor_texture.png").string(), tex);
-  write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", floor.resolution, floor.origin, false,
-                 "true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner");
+  io::write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", geo_ref(floor.resolution, floor.origin),
+                     {"true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner", false});
   io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu));
   return sum;
 }

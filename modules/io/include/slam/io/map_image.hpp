@@ -33,8 +33,19 @@ void draw_polylines(ColorImage& image, const GeoRef& geo, const std::vector<Poly
 void draw_points(ColorImage& image, const GeoRef& geo, const std::vector<std::pair<double, double>>& xy,
                  std::array<std::uint8_t, 3> rgb, int radius);
 
-/// ROS map_server YAML beside an image (`image` is written as a bare file name).
+/// map_server's trinary interpretation: a cell is occupied above this
+/// probability of occupancy and free below kFreeThreshold (the occupancy
+/// PGMs and every map YAML use the same pair).
+constexpr double kOccupiedThreshold = 0.65, kFreeThreshold = 0.196;
+
+struct MapYaml {
+  std::string comment;    ///< a first line "# comment" when not empty
+  bool thresholds = true;  ///< negate / occupied_thresh / free_thresh (false for colour images)
+};
+
+/// The one ROS map_server YAML writer: beside an image (`image_file` is
+/// written as a bare file name), atomically.
 void write_map_yaml(const std::string& yaml_path, const std::string& image_file, const GeoRef& geo,
-                    double occupied_thresh = 0.65, double free_thresh = 0.196, bool negate = false);
+                    const MapYaml& options = {});
 
 }  // namespace slam::io
