@@ -105,13 +105,13 @@ TEST(SlamAppCli, BadInputsFailWithMessages) {
     std::string args, expect;
   };
   const std::vector<Case> cases = {
-      {"", "--ini FILE is required"},
+      {"", "--ini is required"},
       {"--ini " + dir + "/missing.ini", "missing.ini: ini file not found"},
       {"--ini " + ini + " --set input.bogus=1", "[input] bogus: unknown key"},
       {"--ini " + ini + " --set input.dataset=6", "Encoders6.npz: file not found"},
       {"--ini " + ini + " --set input.dataset=x", "[input] dataset: expected an integer, got 'x'"},
       {"--ini " + ini + " --set nodot", "--set expects SECTION.KEY=VALUE"},
-      {"--ini " + ini + " --frobnicate", "unknown argument '--frobnicate'"},
+      {"--ini " + ini + " --frobnicate", "The following argument was not expected: --frobnicate"},
       {"--ini " + ini + " --set input.use_lidar=true", "Hokuyo5.npz: file not found"},
   };
   for (const auto& c : cases) {

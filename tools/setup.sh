@@ -10,7 +10,7 @@ packages=(
   libmrpt-graphslam-dev
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev
   libgtest-dev libzip-dev zlib1g-dev libdeflate-dev
-  libtbb-dev
+  libtbb-dev nlohmann-json3-dev libcli11-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
   libclass-loader-dev libament-index-cpp-dev
   libsqlite3-dev libfastcdr-dev

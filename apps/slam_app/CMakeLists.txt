@@ -1,19 +1,6 @@
-add_library(slam_app_lib STATIC
-  app_config.cpp
-  progress.cpp
-  pipeline.cpp
-  texture_stage.cpp
-  refine_stage.cpp
-  slam_stage.cpp
-)
-target_include_directories(slam_app_lib PUBLIC .)
-target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture slam::pose_graph slam::rbpf_slam slam::parallel slam::config)
-slam_warnings(slam_app_lib)
+# slam_app: the command line; the pipeline library does the rest.
+find_package(CLI11 REQUIRED)
 
 add_executable(slam_app main.cpp)
-target_link_libraries(slam_app PRIVATE slam_app_lib)
+target_link_libraries(slam_app PRIVATE slam::pipeline slam::parallel CLI11::CLI11)
 slam_warnings(slam_app)
-
-slam_test(slam_app_config_test SOURCES app_config_test.cpp LIBS slam_app_lib)
-slam_test(slam_app_texture_stage_test SOURCES texture_stage_test.cpp LIBS slam_app_lib)
-slam_test(slam_app_slam_stage_test SOURCES slam_stage_test.cpp LIBS slam_app_lib)

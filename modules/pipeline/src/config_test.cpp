@@ -1,20 +1,21 @@
-#include "app_config.hpp"
+#include "slam/pipeline/config.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 #include <sstream>
 
-using slam::app::AppConfig;
+using slam::pipeline::Config;
+using slam::pipeline::option_table;
 using slam::config::IniFile;
 
 namespace {
 
 std::string load_error(const std::string& text) {
-  AppConfig c;
+  Config c;
   IniFile ini("x.ini", text);
   try {
-    c.table().load(ini, "/base", {});
+    option_table(c).load(ini, "/base", {});
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -23,13 +24,13 @@ std::string load_error(const std::string& text) {
 
 }  // namespace
 
-TEST(AppConfig, ReadsValuesAndResolvesPaths) {
-  AppConfig c;
+TEST(PipelineConfig, ReadsValuesAndResolvesPaths) {
+  Config c;
   IniFile ini("x.ini",
               "[input]\npath = data/set\ndataset = 21\nuse_lidar = false\n[odometry]\nimu_cutoff_hz = 5.5\n"
               "[texture]\nransac_band = 0.2\noctomap_resolution = 0.1\n[slam]\nseed = 7\nmatch_beam_spacing = 0.2\n"
               "[refine]\nloop_every = 5\n[run]\nthreads = 3\n");
-  c.table().load(ini, "/base", {});
+  option_table(c).load(ini, "/base", {});
   EXPECT_EQ(c.input.path, "/base/data/set");
   EXPECT_EQ(c.input.dataset, 21);
   EXPECT_FALSE(c.input.use_lidar);
@@ -44,7 +45,7 @@ TEST(AppConfig, ReadsValuesAndResolvesPaths) {
   EXPECT_EQ(c.run.threads, 3);
 }
 
-TEST(AppConfig, ErrorsNameTheKey) {
+TEST(PipelineConfig, ErrorsNameTheKey) {
   EXPECT_NE(load_error("[input]\npath = a\nbogus = 1\n").find("x.ini: [input] bogus: unknown key"), std::string::npos);
   EXPECT_NE(load_error("[input]\ndataset = 3\n").find("[input] path: required key is missing"), std::string::npos);
   EXPECT_NE(load_error("[input]\npath = a\ndataset = three\n").find("[input] dataset: expected an integer"),
@@ -58,9 +59,9 @@ TEST(AppConfig, ErrorsNameTheKey) {
   EXPECT_EQ(load_error("[input]\npath = a\n"), "");
 }
 
-TEST(AppConfig, EveryKeyOnceAndInTheHelp) {
-  AppConfig c;
-  const auto t = c.table();
+TEST(PipelineConfig, EveryKeyOnceAndInTheHelp) {
+  Config c;
+  const auto t = option_table(c);
   std::ostringstream out;
   t.print_help(out);
   std::set<std::string> seen;

@@ -1,35 +1,21 @@
-#include "pipeline.hpp"
+#include "slam/pipeline/pipeline.hpp"
 
 #include <sys/resource.h>
 
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 
-#include "json.hpp"
-#include "trajectory_output.hpp"
+#include "map_outputs.hpp"
+#include "refine_stage.hpp"
 #include "slam/io/atomic_file.hpp"
-#include "slam/io/carmen.hpp"
-#include "slam/io/ece276a.hpp"
-#include "slam/io/rawlog.hpp"
-#include "slam/io/rosbag.hpp"
-#include "slam/io/error.hpp"
-#include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/odometry/scan_odometry.hpp"
-#include "slam/rbpf/map_update.hpp"
+#include "slam/pipeline/recording.hpp"
+#include "slam_stage.hpp"
 #include "texture_stage.hpp"
+#include "trajectory_output.hpp"
 
-namespace slam::app {
-
-std::atomic<bool> g_stop_requested{false};
-
+namespace slam::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-namespace fs = std::filesystem;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double peak_rss_mib() {
   rusage u{};
@@ -37,196 +23,92 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
-io::SensorLog load_log(const AppConfig& c) {
-  if (c.input.format == "ece276a") {
-    io::Ece276aOptions o;
-    o.folder = c.input.path;
-    o.dataset = c.input.dataset;
-    o.imu = c.input.use_imu;
-    o.lidar = c.input.use_lidar;
-    o.camera = c.input.use_camera;
-    o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
-    o.lidar_x = c.robot.lidar_x;
-    o.lidar_y = c.robot.lidar_y;
-    o.lidar_z = c.robot.lidar_z;
-    o.lidar_yaw = c.robot.lidar_yaw;
-    return io::load_ece276a(o);
+/// The estimate through the stages, and what they report.
+struct Run {
+  std::vector<odometry::TimedPose> estimate;
+  Json stages, slam, refine, texture;
+  bool have_map = false;
+  io::GeoRef map_geo;
+};
+
+/// The filter over the scans, then the pose graph and the map rebuilt on it.
+void estimate_trajectory(const Config& c, const Recording& rec, const RunContext& ctx, Run& run) {
+  const auto& log = rec.log;
+  run.estimate = rec.dead_reckoning;  // replaced by the stages that run
+  const bool with_lidar = c.input.use_lidar && !log.scans.empty();
+  if (c.slam.enabled && with_lidar) {
+    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx);
+    run.estimate = std::move(slam.trajectory);
+    run.stages["slam_s"] = slam.seconds;
+    run.slam = std::move(slam.summary);
+    run.have_map = true, run.map_geo = slam.map_geo;
   }
-  if (c.input.format == "carmen") {
-    io::CarmenOptions o;
-    o.path = c.input.path;
-    o.fov_deg = c.carmen.fov_deg;
-    o.laser_x = c.robot.lidar_x;
-    o.laser_y = c.robot.lidar_y;
-    o.laser_yaw = c.robot.lidar_yaw;
-    return io::load_carmen(o);
-  }
-  if (c.input.format == "rosbag") {
-    io::RosbagOptions o = c.rosbag.bag;
-    o.path = c.input.path;
-    o.imu = c.input.use_imu;
-    o.laser_x = c.robot.lidar_x;
-    o.laser_y = c.robot.lidar_y;
-    o.laser_z = c.robot.lidar_z;
-    o.laser_yaw = c.robot.lidar_yaw;
-    return io::load_rosbag(o);
-  }
-  return io::load_rawlog(c.input.path);
+  const bool one_pose_per_scan = run.estimate.size() == log.scans.size() && rec.dead_reckoning.size() == log.scans.size();
+  if (!c.slam.enabled || !c.refine.enabled || !with_lidar || ctx.stopped() || !one_pose_per_scan) return;
+  io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
+  auto refined = run_refine_stage(c.refine, c.slam.filter, log, run.estimate, rec.dead_reckoning, ctx);
+  run.estimate = std::move(refined.trajectory);
+  run.stages["refine_s"] = refined.seconds;
+  run.stages["refined_map_s"] = refined.map_seconds;
+  run.refine = std::move(refined.summary);
+  run.have_map = true, run.map_geo = refined.map_geo;
 }
 
-// Drops everything stamped later than max_seconds after the first sample.
-void clip(io::SensorLog& log, double max_seconds) {
-  if (max_seconds <= 0) return;
-  double t0 = std::numeric_limits<double>::max();
-  if (!log.encoders.empty()) t0 = std::min(t0, log.encoders.front().t);
-  if (!log.scans.empty()) t0 = std::min(t0, io::to_seconds(log.scans.front()->timestamp));
-  const double end = t0 + max_seconds;
-  auto keep = [&](auto& v, auto stamp) {
-    v.erase(std::remove_if(v.begin(), v.end(), [&](const auto& x) { return stamp(x) > end; }), v.end());
-  };
-  keep(log.encoders, [](const io::EncoderSample& e) { return e.t; });
-  keep(log.imu, [](const auto& m) { return io::to_seconds(m->timestamp); });
-  keep(log.odometry, [](const auto& m) { return io::to_seconds(m->timestamp); });
-  keep(log.rgbd, [](const io::RgbdFrame& f) { return f.t; });
-  if (!log.scan_odometry.empty()) {
-    std::size_t n = 0;
-    while (n < log.scans.size() && io::to_seconds(log.scans[n]->timestamp) <= end) ++n;
-    log.scans.resize(n);
-    log.scan_odometry.resize(n);
-  } else {
-    keep(log.scans, [](const auto& m) { return io::to_seconds(m->timestamp); });
-  }
+Json summary(const Config& c, const Recording& rec, const Run& run, bool interrupted, double total_s) {
+  const auto& log = rec.log;
+  const auto& end = run.estimate.back().pose;
+  Json j;
+  j["input"] = {{"format", c.input.format}, {"path", c.input.path}, {"dataset", c.input.dataset}};
+  j["counts"] = {{"encoder_samples", log.encoders.size()}, {"imu_samples", log.imu.size()},
+                 {"scans", log.scans.size()},             {"odometry_samples", log.odometry.size()},
+                 {"rgbd_frames", log.rgbd.size()},        {"poses_written", run.estimate.size()},
+                 {"imu_fallback_steps", rec.imu_fallback}};
+  j["interrupted"] = interrupted;
+  j["path_length_m"] = rec.path_length;
+  j["final_pose"] = {end.x(), end.y(), end.phi()};
+  j["warnings"] = log.warnings;
+  j["stages"] = run.stages;
+  if (!run.texture.is_null()) j["texture"] = run.texture;
+  if (!run.slam.is_null()) j["slam"] = run.slam;
+  if (!run.refine.is_null()) j["refine"] = run.refine;
+  j["total_s"] = total_s;
+  j["peak_rss_mib"] = peak_rss_mib();
+  return j;
 }
 
 }  // namespace
 
-void Pipeline::run() {
-  const auto& c = config_;
+void Pipeline::run(const std::atomic<bool>* stop) {
+  const Config& c = config_;
   const auto t_start = Clock::now();
-  Json stages;
-  stages.begin_object();
+  const RunContext ctx{c.output.dir, c.quiet, stop};
+  const Recording rec = load_recording(c);
+  Run run;
+  run.stages["load_s"] = rec.load_seconds;
+  run.stages["odometry_s"] = rec.odometry_seconds;
+  if (!c.quiet)
+    for (const auto& w : rec.log.warnings) std::cerr << "warning: " << w << "\n";
+  estimate_trajectory(c, rec, ctx, run);
 
   auto t0 = Clock::now();
-  io::SensorLog log = load_log(c);
-  clip(log, c.input.max_seconds);
-  stages.field("load_s", seconds_since(t0));
-
-  // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
-  // without lidar; dead_reckoning holds the odometry pose at each of those stamps.
-  t0 = Clock::now();
-  std::size_t imu_fallback = 0;
-  double path_length = 0;
-  std::vector<odometry::TimedPose> dead_reckoning;
-  if (c.input.format == "ece276a") {
-    odometry::OdometryOptions oo = c.odometry;
-    oo.use_imu = c.input.use_imu && !log.imu.empty();
-    const auto steps = odometry::motion_steps(log, oo, &imu_fallback);
-    const auto odom = odometry::dead_reckoning(steps);
-    if (odom.empty()) io::fail(log.source, "no encoder samples to process");
-    path_length = odometry::path_length(steps);
-    if (log.scans.empty()) dead_reckoning = odom;
-    for (const auto& s : log.scans) {
-      const double t = io::to_seconds(s->timestamp);
-      dead_reckoning.push_back({t, odometry::interpolate(odom, t)});
-    }
-  } else {
-    if (log.scans.empty()) io::fail(log.source, "no laser scans to process");
-    const bool bag = c.input.format == "rosbag";
-    dead_reckoning = odometry::odometry_at_scans(log, bag || c.carmen.odometry == "odom",
-                                                 bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
-                                                 bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
-    for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
-      path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
-  }
-  stages.field("odometry_s", seconds_since(t0));
-  if (!c.quiet)
-    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
-  std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
-  SlamStageResult slam;
-  const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();
-  if (run_slam) {
-    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
-    estimate = slam.trajectory;
-    stages.field("slam_s", slam.seconds);
-  }
-  RefineStageResult refined;
-  const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
-                          dead_reckoning.size() == log.scans.size();
-  if (run_refine) {
-    io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
-    refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
-    estimate = refined.trajectory;
-    stages.field("refine_s", refined.seconds);
-    // The filter's map belongs to its own trajectory: rebuild it on the refined one.
-    const auto t_map = Clock::now();
-    std::vector<mrpt::poses::CPose2D> poses;
-    for (const auto& p : estimate) poses.push_back(p.pose);
-    const auto& f = c.slam.filter;
-    const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
-    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
-    stages.field("refined_map_s", seconds_since(t_map));
-  }
-
-  // Outputs.
-  t0 = Clock::now();
-  fs::create_directories(c.output.dir);
+  std::filesystem::create_directories(c.output.dir);
   const std::string dir = c.output.dir + "/";
-  io::write_tum(dir + "trajectory.tum", to_tum(estimate), "final estimate, one row per lidar (else encoder) stamp");
-  io::write_tum(dir + "dead_reckoning.tum", to_tum(dead_reckoning), "dead reckoning from encoders + IMU");
-  {
-    std::vector<io::Polyline> lines = {polyline(dead_reckoning, {0, 90, 255}, 2), polyline(estimate, {220, 0, 0}, 2)};
-    const io::GeoRef geo = io::fit_georef(lines, 0.02, 1.0);
-    io::ColorImage img;
-    img.width = geo.width;
-    img.height = geo.height;
-    img.rgb.assign(static_cast<std::size_t>(geo.width) * geo.height * 3, 255);
-    io::draw_polylines(img, geo, lines);
-    io::write_color_png(dir + "path.png", img);
-  }
-  stages.field("outputs_s", seconds_since(t0));
+  io::write_tum(dir + "trajectory.tum", to_tum(run.estimate), "final estimate, one row per lidar (else encoder) stamp");
+  io::write_tum(dir + "dead_reckoning.tum", to_tum(rec.dead_reckoning), "dead reckoning from encoders + IMU");
+  write_path_image(dir + "path.png", rec.dead_reckoning, run.estimate);
+  run.stages["outputs_s"] = seconds_since(t0);
 
-  // Texture: needs the final trajectory. Given the occupancy map's GeoRef (nullptr: none yet), the
-  // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
-  TextureStageResult texture;
+  // The texture needs the final trajectory; on the occupancy map's grid when there is one.
   if (c.input.use_camera) {
-    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, c.output.dir, c.quiet);
-    stages.field("texture_s", texture.seconds);
+    auto texture = run_texture_stage(c.texture, rec.log, run.estimate, run.have_map ? &run.map_geo : nullptr, ctx);
+    run.stages["texture_s"] = texture.seconds;
+    run.texture = std::move(texture.summary);
   }
-  stages.end_object();
-
-  const auto& end = estimate.back().pose;
-  Json j;
-  j.begin_object();
-  j.key("input").begin_object();
-  j.field("format", c.input.format).field("path", c.input.path).field("dataset", double(c.input.dataset));
-  j.end_object();
-  j.key("counts").begin_object();
-  j.field("encoder_samples", double(log.encoders.size()))
-      .field("imu_samples", double(log.imu.size()))
-      .field("scans", double(log.scans.size()))
-      .field("odometry_samples", double(log.odometry.size()))
-      .field("rgbd_frames", double(log.rgbd.size()))
-      .field("poses_written", double(estimate.size()))
-      .field("imu_fallback_steps", double(imu_fallback));
-  j.end_object();
-  j.field("interrupted", g_stop_requested.load());
-  j.field("path_length_m", path_length);
-  j.key("final_pose").begin_array().value(end.x()).value(end.y()).value(end.phi()).end_array();
-  j.key("warnings").begin_array();
-  for (const auto& w : log.warnings) j.value(w);
-  j.end_array();
-  j.raw("stages", stages.str());
-  if (c.input.use_camera) j.raw("texture", texture.summary_json);
-  if (run_slam) j.raw("slam", slam.summary_json);
-  if (run_refine) j.raw("refine", refined.summary_json);
-  j.field("total_s", seconds_since(t_start));
-  j.field("peak_rss_mib", peak_rss_mib());
-  j.end_object();
-  io::write_text_file(dir + "summary.json", j.str() + "\n");
-  if (!c.quiet) {
-    std::cerr << "wrote " << estimate.size() << " poses to " << dir << "trajectory.tum; final pose " << end
-              << "; path " << path_length << " m\n";
-  }
+  const bool interrupted = ctx.stopped();
+  io::write_text_file(dir + "summary.json", summary(c, rec, run, interrupted, seconds_since(t_start)).dump() + "\n");
+  if (!c.quiet)
+    std::cerr << "wrote " << run.estimate.size() << " poses to " << dir << "trajectory.tum; final pose "
+              << run.estimate.back().pose << "; path " << rec.path_length << " m\n";
 }
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

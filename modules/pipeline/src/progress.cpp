@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-namespace slam::app {
+namespace slam::pipeline {
 
 Progress::Progress(std::string label, std::size_t total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled && ::isatty(STDERR_FILENO)) {
@@ -37,4 +37,4 @@ void Progress::draw(std::size_t done, bool) {
   drawn_ = true;
 }
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

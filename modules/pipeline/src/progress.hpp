@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <string>
 
-namespace slam::app {
+namespace slam::pipeline {
 
 /// One progress line on stderr (done/total, rate, ETA), redrawn at most
 /// five times a second, and only when stderr is a terminal.
@@ -23,4 +23,4 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -2,47 +2,59 @@
 
 #include <stdexcept>
 
-#include "json.hpp"
+#include "map_outputs.hpp"
+#include "slam/pose_graph/refine.hpp"
+#include "slam/rbpf/map_update.hpp"
 
-namespace slam::app {
+namespace slam::pipeline {
+namespace {
 
-RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::SensorLog& log,
-                                   const std::vector<odometry::TimedPose>& estimate,
-                                   const std::vector<odometry::TimedPose>& odometry) {
+Json refine_summary(const pose_graph::RefineStats& st) {
+  return {{"keyframes", st.keyframes},
+          {"sequential_edges", st.sequential_edges},
+          {"odometry_edges", st.odometry_edges},
+          {"submaps", st.submaps},
+          {"loop_closures_tested", st.loop_closures_tested},
+          {"loop_closures_accepted", st.loop_closures_accepted},
+          {"loop_closures_rejected", st.loop_closures_rejected},
+          {"optimizations", st.optimizations},
+          {"seconds", st.seconds},
+          {"sequential_s", st.seconds_sequential},
+          {"loops_s", st.seconds_loops},
+          {"optimize_s", st.seconds_optimize},
+          {"non_keyframes_s", st.seconds_non_keyframes}};
+}
+
+std::vector<mrpt::poses::CPose2D> poses_of(const std::vector<odometry::TimedPose>& path) {
+  std::vector<mrpt::poses::CPose2D> out;
+  out.reserve(path.size());
+  for (const auto& p : path) out.push_back(p.pose);
+  return out;
+}
+
+}  // namespace
+
+RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::RbpfOptions& mapping,
+                                   const io::SensorLog& log, const std::vector<odometry::TimedPose>& estimate,
+                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run) {
   if (estimate.size() != log.scans.size() || odometry.size() != log.scans.size())
     throw std::logic_error("refine: the estimate and the odometry must hold one pose per scan");
-  std::vector<mrpt::poses::CPose2D> odo;
-  odo.reserve(odometry.size());
   std::vector<double> stamps;
-  for (const auto& p : odometry) odo.push_back(p.pose), stamps.push_back(p.t);
-  std::vector<mrpt::poses::CPose2D> poses;
-  poses.reserve(estimate.size());
-  for (const auto& p : estimate) poses.push_back(p.pose);
+  for (const auto& p : odometry) stamps.push_back(p.t);
   const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
   pose_graph::RefineStats st;
-  const auto refined = pose_graph::refine_trajectory(poses, scans, o.graph, &st, odo, stamps);
+  const auto refined = pose_graph::refine_trajectory(poses_of(estimate), scans, o.graph, &st, poses_of(odometry), stamps);
   RefineStageResult r;
   r.trajectory.reserve(refined.size());
   for (std::size_t i = 0; i < refined.size(); ++i) r.trajectory.push_back({estimate[i].t, refined[i]});
   r.seconds = st.seconds;
-  Json j;
-  j.begin_object()
-      .field("keyframes", double(st.keyframes))
-      .field("sequential_edges", double(st.sequential_edges))
-      .field("odometry_edges", double(st.odometry_edges))
-      .field("submaps", double(st.submaps))
-      .field("loop_closures_tested", double(st.loop_closures_tested))
-      .field("loop_closures_accepted", double(st.loop_closures_accepted))
-      .field("loop_closures_rejected", double(st.loop_closures_rejected))
-      .field("optimizations", double(st.optimizations))
-      .field("seconds", st.seconds)
-      .field("sequential_s", st.seconds_sequential)
-      .field("loops_s", st.seconds_loops)
-      .field("optimize_s", st.seconds_optimize)
-      .field("non_keyframes_s", st.seconds_non_keyframes)
-      .end_object();
-  r.summary_json = j.str();
+  r.summary = refine_summary(st);
+  const auto t_map = Clock::now();
+  const auto map = rbpf::map_from_trajectory(log.scans, refined, mapping.map, mapping.match, mapping.update_distance,
+                                             mapping.update_angle);
+  r.map_geo = write_map_outputs(run.dir, map, odometry, r.trajectory);
+  r.map_seconds = seconds_since(t_map);
   return r;
 }
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

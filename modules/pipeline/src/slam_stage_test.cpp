@@ -3,16 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "../../modules/rbpf_slam/src/synthetic_world.hpp"
-#include "pipeline.hpp"
+#include "../../rbpf_slam/src/synthetic_world.hpp"
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
-namespace slam::app {
+namespace slam::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,19 +53,22 @@ TEST(SlamStage, StopRequestEndsTheRunWithPartialOutputs) {
   const auto in = straight_run(60);
   SlamStageOptions o = small();
   std::size_t calls = 0;
+  std::atomic<bool> stop{false};
   o.after_scan = [&](std::size_t done) {
     ++calls;
-    if (done == 25) g_stop_requested = true;  // as SIGINT would, after 25 scans
+    if (done == 25) stop = true;  // as SIGINT would, after 25 scans
   };
-  const auto r = run_slam_stage(o, odometry::MotionNoise{}, in.log, in.odometry, dir, true);
-  g_stop_requested = false;
+  const auto r = run_slam_stage(o, odometry::MotionNoise{}, in.log, in.odometry, {dir, true, &stop});
   EXPECT_EQ(calls, 25u);
   ASSERT_EQ(r.trajectory.size(), 25u);
   EXPECT_DOUBLE_EQ(r.trajectory.back().t, in.odometry[24].t);
   EXPECT_NEAR(r.trajectory.back().pose.x(), in.odometry[24].pose.x(), 0.05);
   EXPECT_EQ(lines_of(dir + "/trajectory_online.tum"), 25u);
   for (const char* f : {"map.png", "map.pgm", "map.yaml", "map.gridmap"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
-  EXPECT_NE(r.summary_json.find("\"scans_processed\":25"), std::string::npos) << r.summary_json;
+  EXPECT_EQ(r.summary["scans_processed"], 25);
+  EXPECT_TRUE(r.summary["scans_processed"].is_number_integer()) << "counts are integers";
+  EXPECT_EQ(r.summary["particles"], 5);
+  EXPECT_EQ(r.summary["ess"].size(), r.summary["updates"].get<std::size_t>() - 1);
   EXPECT_FALSE(fs::exists(dir + "/snapshots"));  // snapshot_every = 0: off
 }
 
@@ -74,7 +77,7 @@ TEST(SlamStage, SnapshotsEveryNScans) {
   const auto in = straight_run(35);
   SlamStageOptions o = small();
   o.snapshot_every = 10;
-  const auto r = run_slam_stage(o, odometry::MotionNoise{}, in.log, in.odometry, dir, true);
+  const auto r = run_slam_stage(o, odometry::MotionNoise{}, in.log, in.odometry, {dir, true});
   EXPECT_EQ(r.trajectory.size(), 35u);
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir + "/snapshots")) names.push_back(e.path().filename().string());
@@ -87,10 +90,9 @@ TEST(SlamStage, SnapshotsEveryNScans) {
 TEST(SlamStage, StopBeforeTheFirstScanIsAnError) {
   const auto dir = slam::test::temp_dir("slam_stage_none");
   const auto in = straight_run(5);
-  g_stop_requested = true;
-  EXPECT_ANY_THROW(run_slam_stage(small(), odometry::MotionNoise{}, in.log, in.odometry, dir, true));
-  g_stop_requested = false;
+  const std::atomic<bool> stop{true};
+  EXPECT_ANY_THROW(run_slam_stage(small(), odometry::MotionNoise{}, in.log, in.odometry, {dir, true, &stop}));
 }
 
 }  // namespace
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -5,19 +5,13 @@
 #include <filesystem>
 #include <iostream>
 
-#include "json.hpp"
-#include "pipeline.hpp"
 #include "progress.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/texture/texture_builder.hpp"
 
-namespace slam::app {
-
+namespace slam::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::vector<io::TumPose> trajectory_for(const TextureStageOptions& o, const std::vector<odometry::TimedPose>& estimate) {
   std::vector<io::TumPose> traj;
@@ -49,11 +43,45 @@ void write_texture_path(const std::string& path, const texture::TextureMap& map,
   io::write_color_png(path, img);
 }
 
+/// summary.json's "texture" object.
+Json texture_summary(const TextureStageOptions& o, const texture::PairingStats& pairing,
+                     const texture::TextureBuilder& builder, const io::GeoRef& geo, bool on_map, double write_2d_s) {
+  const auto& s = builder.stats();
+  Json j;
+  j["trajectory"] = o.trajectory.empty() ? std::string("estimate") : o.trajectory;
+  j["floor_method"] = o.builder.floor.method;
+  j["rgbd_frames"] = pairing.frames;
+  j["unpaired_frames"] = pairing.unpaired;
+  j["frames_outside_trajectory"] = pairing.outside_trajectory;
+  j["frames_textured"] = s.frames;
+  j["frames_without_floor"] = s.frames_without_floor;
+  j["floor_samples"] = s.floor_points;
+  j["points"] = s.cloud.points;
+  j["pixels_invalid_disparity"] = s.cloud.invalid_disparity;
+  j["pixels_out_of_range"] = s.cloud.out_of_range;
+  j["pixels_outside_rgb"] = s.cloud.outside_rgb;
+  j["observed_cells"] = builder.map().observed_cells();
+  j["grid"] = {{"from_occupancy_map", on_map}, {"resolution", geo.resolution}, {"origin_x", geo.origin_x},
+               {"origin_y", geo.origin_y},     {"width", geo.width},           {"height", geo.height}};
+  j["frames_s"] = s.frames_seconds;
+  j["frames_per_s"] = s.frames_seconds > 0 ? double(s.frames) / s.frames_seconds : 0.0;
+  j["frames_cpu_s"] = s.frames_cpu_seconds;
+  j["cpu_ms_per_frame"] = s.frames > 0 ? 1000.0 * s.frames_cpu_seconds / double(s.frames) : 0.0;
+  j["write_2d_s"] = write_2d_s;
+  j["export_3d"] = o.builder.export_3d;
+  if (o.builder.export_3d) {
+    j["export_3d_gather_s"] = s.export_3d_seconds;
+    j["export_3d_write_s"] = builder.write_3d_seconds();
+    j["lidar_scans_in_octomap"] = s.lidar_scans;
+  }
+  return j;
+}
+
 }  // namespace
 
 TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::SensorLog& log,
                                      const std::vector<odometry::TimedPose>& estimate, const io::GeoRef* occupancy,
-                                     const std::string& dir, bool quiet) {
+                                     const RunContext& run) {
   const auto t0 = Clock::now();
   const auto traj = trajectory_for(o, estimate);
   texture::PairingStats pairing;
@@ -66,63 +94,28 @@ TextureStageResult run_texture_stage(const TextureStageOptions& o, const io::Sen
 
   texture::TextureBuilder builder(geo, o.builder);
   {
-    Progress progress("texture", jobs.size(), !quiet);
-    builder.add_frames(jobs, [&](std::size_t done) { progress.update(done); }, &g_stop_requested);
+    Progress progress("texture", jobs.size(), !run.quiet);
+    builder.add_frames(jobs, [&](std::size_t done) { progress.update(done); }, run.stop);
   }
   builder.add_lidar(log.scans, traj);
 
   const auto tw = Clock::now();
-  const auto d = std::filesystem::path(dir);
+  const auto d = std::filesystem::path(run.dir);
   builder.map().write((d / "texture.png").string(), (d / "texture.yaml").string());
   write_texture_path((d / "texture_path.png").string(), builder.map(), line);
   const double write_2d_s = seconds_since(tw);
-  builder.write_3d(dir);
+  builder.write_3d(run.dir);
 
-  const auto& s = builder.stats();
   TextureStageResult r;
+  r.summary = texture_summary(o, pairing, builder, geo, on_map, write_2d_s);
   r.seconds = seconds_since(t0);
-  Json j;
-  j.begin_object();
-  j.field("trajectory", o.trajectory.empty() ? std::string("estimate") : o.trajectory);
-  j.field("floor_method", o.builder.floor.method);
-  j.field("rgbd_frames", double(pairing.frames))
-      .field("unpaired_frames", double(pairing.unpaired))
-      .field("frames_outside_trajectory", double(pairing.outside_trajectory))
-      .field("frames_textured", double(s.frames))
-      .field("frames_without_floor", double(s.frames_without_floor))
-      .field("floor_samples", double(s.floor_points))
-      .field("points", double(s.cloud.points))
-      .field("pixels_invalid_disparity", double(s.cloud.invalid_disparity))
-      .field("pixels_out_of_range", double(s.cloud.out_of_range))
-      .field("pixels_outside_rgb", double(s.cloud.outside_rgb))
-      .field("observed_cells", double(builder.map().observed_cells()));
-  j.key("grid").begin_object();
-  j.field("from_occupancy_map", on_map)
-      .field("resolution", geo.resolution)
-      .field("origin_x", geo.origin_x)
-      .field("origin_y", geo.origin_y)
-      .field("width", double(geo.width))
-      .field("height", double(geo.height));
-  j.end_object();
-  j.field("frames_s", s.frames_seconds)
-      .field("frames_per_s", s.frames_seconds > 0 ? double(s.frames) / s.frames_seconds : 0.0)
-      .field("frames_cpu_s", s.frames_cpu_seconds)
-      .field("cpu_ms_per_frame", s.frames > 0 ? 1000.0 * s.frames_cpu_seconds / double(s.frames) : 0.0)
-      .field("write_2d_s", write_2d_s);
-  j.field("export_3d", o.builder.export_3d);
-  if (o.builder.export_3d) {
-    j.field("export_3d_gather_s", s.export_3d_seconds)
-        .field("export_3d_write_s", builder.write_3d_seconds())
-        .field("lidar_scans_in_octomap", double(s.lidar_scans));
-  }
-  j.field("total_s", r.seconds);
-  j.end_object();
-  r.summary_json = j.str();
-  if (!quiet)
+  r.summary["total_s"] = r.seconds;
+  const auto& s = builder.stats();
+  if (!run.quiet)
     std::cerr << "texture: " << s.frames << " frames (" << pairing.unpaired << " unpaired, "
               << pairing.outside_trajectory << " outside the trajectory), " << builder.map().observed_cells()
               << " cells, " << (s.frames_seconds > 0 ? double(s.frames) / s.frames_seconds : 0.0) << " frames/s\n";
   return r;
 }
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -12,7 +12,7 @@
 #include "slam/texture/kinect_model.hpp"
 #include "test_support.hpp"
 
-namespace slam::app {
+namespace slam::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -70,10 +70,11 @@ TEST(TextureStage, WritesTextureAndCountsFrames) {
   std::vector<odometry::TimedPose> estimate = {{99.0, mrpt::poses::CPose2D(0, 0, 0)},
                                                {102.5, mrpt::poses::CPose2D(1.0, 0, 0)}};
   TextureStageOptions o;
-  const auto r = run_texture_stage(o, log, estimate, nullptr, dir, true);
-  EXPECT_NE(r.summary_json.find("\"unpaired_frames\":1"), std::string::npos) << r.summary_json;
-  EXPECT_NE(r.summary_json.find("\"frames_outside_trajectory\":1"), std::string::npos) << r.summary_json;
-  EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
+  const auto r = run_texture_stage(o, log, estimate, nullptr, {dir, true});
+  EXPECT_EQ(r.summary["unpaired_frames"], 1);
+  EXPECT_EQ(r.summary["frames_outside_trajectory"], 1);
+  EXPECT_EQ(r.summary["frames_textured"], 2);
+  EXPECT_TRUE(r.summary["frames_textured"].is_number_integer());
   for (const char* f : {"texture.png", "texture.yaml", "texture_path.png"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   EXPECT_FALSE(fs::exists(dir + "/cloud.pcd"));  // export_3d is off by default
   const auto yaml = read(dir + "/texture.yaml");
@@ -99,15 +100,16 @@ TEST(TextureStage, OccupancyGridAndTumTrajectoryAreUsed) {
   grid.width = 80;
   grid.height = 60;
   // A trajectory from a file may be in another frame than the map: own grid.
-  const auto r = run_texture_stage(o, log, {}, &grid, dir, true);
-  EXPECT_NE(r.summary_json.find("\"frames_textured\":2"), std::string::npos) << r.summary_json;
-  EXPECT_NE(r.summary_json.find("\"from_occupancy_map\":false"), std::string::npos) << r.summary_json;
+  const auto r = run_texture_stage(o, log, {}, &grid, {dir, true});
+  EXPECT_EQ(r.summary["frames_textured"], 2);
+  EXPECT_EQ(r.summary["grid"]["from_occupancy_map"], false);
   // With the estimate, the texture takes the occupancy map's grid.
   const std::vector<odometry::TimedPose> estimate = {{90.0, mrpt::poses::CPose2D()},
                                                      {110.0, mrpt::poses::CPose2D(2, 0, 0)}};
   o.trajectory.clear();
-  const auto r2 = run_texture_stage(o, log, estimate, &grid, dir, true);
-  EXPECT_NE(r2.summary_json.find("\"from_occupancy_map\":true"), std::string::npos) << r2.summary_json;
+  const auto r2 = run_texture_stage(o, log, estimate, &grid, {dir, true});
+  EXPECT_EQ(r2.summary["grid"]["from_occupancy_map"], true);
+  EXPECT_EQ(r2.summary["grid"]["width"], 80);
   const auto img = io::read_color_png(dir + "/texture.png");
   EXPECT_EQ(img.width, 80);
   EXPECT_EQ(img.height, 60);
@@ -118,8 +120,8 @@ TEST(TextureStage, MissingTrajectoryFileIsAnInputError) {
   const auto dir = slam::test::temp_dir("texture_stage");
   TextureStageOptions o;
   o.trajectory = dir + "/absent.tum";
-  EXPECT_THROW(run_texture_stage(o, io::SensorLog{}, {}, nullptr, dir, true), io::InputError);
+  EXPECT_THROW(run_texture_stage(o, io::SensorLog{}, {}, nullptr, {dir, true}), io::InputError);
 }
 
 }  // namespace
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -7,7 +7,7 @@
 #include "slam/io/tum.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
 
-namespace slam::app {
+namespace slam::pipeline {
 
 /// A planar trajectory as TUM rows (z, roll and pitch zero).
 inline std::vector<io::TumPose> to_tum(const std::vector<odometry::TimedPose>& path) {
@@ -28,4 +28,4 @@ inline io::Polyline polyline(const std::vector<odometry::TimedPose>& path, std::
   return l;
 }
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -1,23 +1,28 @@
 #pragma once
 #include <atomic>
 
-#include "app_config.hpp"
+#include "slam/pipeline/config.hpp"
 
-namespace slam::app {
+namespace slam::pipeline {
 
-/// Set by SIGINT: the pipeline stops at the next scan and still writes
-/// everything for the part processed.
-extern std::atomic<bool> g_stop_requested;
-
-/// Loads the data, runs odometry (and SLAM), writes every output. The app's
-/// only job is to build the config and call run(). Throws on bad input.
+/// A whole run, as KISS-ICP's facade composes its steps: load the recording
+/// and its odometry, run the particle filter over the scans, refine the
+/// estimate with the pose graph and rebuild the map on it, texture the floor,
+/// and write every output into [output] dir (see the README's Outputs):
+/// trajectories (TUM), the map (PNG, map_server PGM + YAML, MRPT gridmap),
+/// path.png, the texture and its 3-D exports, and summary.json. Every stage
+/// runs on the caller's slam::parallel arena.
 class Pipeline {
  public:
-  explicit Pipeline(AppConfig config) : config_(std::move(config)) {}
-  void run();
+  explicit Pipeline(Config config) : config_(std::move(config)) {}
+
+  /// Runs it all. A set `stop` (SIGINT) ends the filter early; everything is
+  /// still written for the part processed. Throws on bad input (io::InputError
+  /// naming the file and the problem).
+  void run(const std::atomic<bool>* stop = nullptr);
 
  private:
-  AppConfig config_;
+  Config config_;
 };
 
-}  // namespace slam::app
+}  // namespace slam::pipeline

@@ -1,0 +1,25 @@
+# The pipeline (KISS-ICP's facade is the model): the recording and its
+# odometry, filter -> refine -> map rebuild, texture, rendering and the
+# summary, composed by one class. The apps parse a command line and call it.
+find_package(nlohmann_json REQUIRED)
+
+add_library(slam_pipeline
+  src/config.cpp
+  src/recording.cpp
+  src/progress.cpp
+  src/map_outputs.cpp
+  src/slam_stage.cpp
+  src/refine_stage.cpp
+  src/texture_stage.cpp
+  src/pipeline.cpp
+)
+add_library(slam::pipeline ALIAS slam_pipeline)
+target_include_directories(slam_pipeline PUBLIC include)
+target_link_libraries(slam_pipeline
+  PUBLIC slam::config slam::io slam::odometry slam::rbpf_slam slam::pose_graph slam::texture
+  PRIVATE nlohmann_json::nlohmann_json)
+slam_warnings(slam_pipeline)
+
+slam_test(pipeline_test
+  SOURCES src/config_test.cpp src/slam_stage_test.cpp src/texture_stage_test.cpp
+  LIBS slam::pipeline slam::parallel nlohmann_json::nlohmann_json)

@@ -1,0 +1,58 @@
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "slam/pose_graph/refine_options.hpp"
+#include "slam/rbpf/options.hpp"
+#include "slam/texture/texture_builder.hpp"
+
+namespace slam::pipeline {
+
+/// [slam]: the Rao-Blackwellised particle filter over the lidar scans.
+struct SlamStageOptions {
+  bool enabled = true;
+  int snapshot_every = 0;
+  rbpf::RbpfOptions filter;
+  /// Called after each scan the filter processed, with the scans done so far
+  /// (not an ini key: a hook for callers and tests).
+  std::function<void(std::size_t)> after_scan;
+};
+
+template <class Keys>
+void declare_options(Keys& k, SlamStageOptions& o) {
+  k.add("enabled", o.enabled, "Run the particle filter (false: the estimate is dead reckoning).");
+  declare_options(k, o.filter);
+  k.add("snapshot_every", o.snapshot_every, "Write snapshots/snapshot_<scan>.png every N scans; 0 = off.");
+}
+
+/// [refine]: optional pose-graph refinement of the filter's trajectory.
+struct RefineStageOptions {
+  bool enabled = false;
+  pose_graph::RefineOptions graph;
+};
+
+template <class Keys>
+void declare_options(Keys& k, RefineStageOptions& o) {
+  k.add("enabled", o.enabled, "Refine the filter's best trajectory with a pose graph.");
+  declare_options(k, o.graph);
+}
+
+/// [texture]: the floor texture map (and optional 3-D exports) from the RGB-D frames.
+struct TextureStageOptions {
+  std::string trajectory;
+  double rgb_pair_tolerance = 0.05;
+  double resolution = 0.05, margin = 5.0;
+  texture::TextureOptions builder;
+};
+
+template <class Keys>
+void declare_options(Keys& k, TextureStageOptions& o) {
+  k.path("trajectory", o.trajectory, "TUM trajectory to texture with (e.g. the ground truth); empty = the final SLAM estimate.");
+  k.add("rgb_pair_tolerance", o.rgb_pair_tolerance, "Seconds: a disparity frame pairs with the nearest RGB frame this close; others are skipped and counted.");
+  k.add("resolution", o.resolution, "Cell size (m) when no occupancy map sets the grid.");
+  k.add("margin", o.margin, "Metres around the trajectory when no occupancy map sets the grid.");
+  declare_options(k, o.builder);
+}
+
+}  // namespace slam::pipeline

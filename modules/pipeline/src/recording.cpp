@@ -1,0 +1,123 @@
+#include "slam/pipeline/recording.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "slam/io/carmen.hpp"
+#include "slam/io/ece276a.hpp"
+#include "slam/io/error.hpp"
+#include "slam/io/rawlog.hpp"
+#include "slam/io/rosbag.hpp"
+#include "slam/odometry/scan_odometry.hpp"
+
+namespace slam::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+io::SensorLog load_log(const Config& c) {
+  if (c.input.format == "ece276a") {
+    io::Ece276aOptions o;
+    o.folder = c.input.path;
+    o.dataset = c.input.dataset;
+    o.imu = c.input.use_imu;
+    o.lidar = c.input.use_lidar;
+    o.camera = c.input.use_camera;
+    o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
+    o.lidar_x = c.robot.lidar_x;
+    o.lidar_y = c.robot.lidar_y;
+    o.lidar_z = c.robot.lidar_z;
+    o.lidar_yaw = c.robot.lidar_yaw;
+    return io::load_ece276a(o);
+  }
+  if (c.input.format == "carmen") {
+    io::CarmenOptions o;
+    o.path = c.input.path;
+    o.fov_deg = c.carmen.fov_deg;
+    o.laser_x = c.robot.lidar_x;
+    o.laser_y = c.robot.lidar_y;
+    o.laser_yaw = c.robot.lidar_yaw;
+    return io::load_carmen(o);
+  }
+  if (c.input.format == "rosbag") {
+    io::RosbagOptions o = c.rosbag.bag;
+    o.path = c.input.path;
+    o.imu = c.input.use_imu;
+    o.laser_x = c.robot.lidar_x;
+    o.laser_y = c.robot.lidar_y;
+    o.laser_z = c.robot.lidar_z;
+    o.laser_yaw = c.robot.lidar_yaw;
+    return io::load_rosbag(o);
+  }
+  return io::load_rawlog(c.input.path);
+}
+
+// Drops everything stamped later than max_seconds after the first sample.
+void clip(io::SensorLog& log, double max_seconds) {
+  if (max_seconds <= 0) return;
+  double t0 = std::numeric_limits<double>::max();
+  if (!log.encoders.empty()) t0 = std::min(t0, log.encoders.front().t);
+  if (!log.scans.empty()) t0 = std::min(t0, io::to_seconds(log.scans.front()->timestamp));
+  const double end = t0 + max_seconds;
+  auto keep = [&](auto& v, auto stamp) {
+    v.erase(std::remove_if(v.begin(), v.end(), [&](const auto& x) { return stamp(x) > end; }), v.end());
+  };
+  keep(log.encoders, [](const io::EncoderSample& e) { return e.t; });
+  keep(log.imu, [](const auto& m) { return io::to_seconds(m->timestamp); });
+  keep(log.odometry, [](const auto& m) { return io::to_seconds(m->timestamp); });
+  keep(log.rgbd, [](const io::RgbdFrame& f) { return f.t; });
+  if (!log.scan_odometry.empty()) {
+    std::size_t n = 0;
+    while (n < log.scans.size() && io::to_seconds(log.scans[n]->timestamp) <= end) ++n;
+    log.scans.resize(n);
+    log.scan_odometry.resize(n);
+  } else {
+    keep(log.scans, [](const auto& m) { return io::to_seconds(m->timestamp); });
+  }
+}
+
+
+/// ECE276A: dead reckoning from the encoders and the IMU, at every lidar stamp (every encoder stamp without lidar).
+void wheel_odometry(const Config& c, Recording& r) {
+  odometry::OdometryOptions oo = c.odometry;
+  oo.use_imu = c.input.use_imu && !r.log.imu.empty();
+  const auto steps = odometry::motion_steps(r.log, oo, &r.imu_fallback);
+  const auto odom = odometry::dead_reckoning(steps);
+  if (odom.empty()) io::fail(r.log.source, "no encoder samples to process");
+  r.path_length = odometry::path_length(steps);
+  if (r.log.scans.empty()) r.dead_reckoning = odom;
+  for (const auto& s : r.log.scans) {
+    const double t = io::to_seconds(s->timestamp);
+    r.dead_reckoning.push_back({t, odometry::interpolate(odom, t)});
+  }
+}
+
+/// Logs with odometry reports: the odometry at each scan stamp.
+void report_odometry(const Config& c, Recording& r) {
+  if (r.log.scans.empty()) io::fail(r.log.source, "no laser scans to process");
+  const bool bag = c.input.format == "rosbag";
+  r.dead_reckoning = odometry::odometry_at_scans(r.log, bag || c.carmen.odometry == "odom",
+                                                 bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
+                                                 bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
+  for (std::size_t i = 1; i < r.dead_reckoning.size(); ++i)
+    r.path_length += r.dead_reckoning[i].pose.distanceTo(r.dead_reckoning[i - 1].pose);
+}
+
+}  // namespace
+
+Recording load_recording(const Config& c) {
+  Recording r;
+  auto t0 = Clock::now();
+  r.log = load_log(c);
+  clip(r.log, c.input.max_seconds);
+  r.load_seconds = seconds_since(t0);
+  t0 = Clock::now();
+  if (c.input.format == "ece276a") wheel_odometry(c, r);
+  else report_odometry(c, r);
+  r.odometry_seconds = seconds_since(t0);
+  return r;
+}
+
+}  // namespace slam::pipeline
