@@ -79,9 +79,18 @@ TEST(SlamAppRuns, ABadEncoderSampleIsAClearError) {
   const std::map<std::string, slam::io::NpyArray> arrays{{"counts", bad}, {"time_stamps", enc.at("time_stamps")}};
   slam::io::write_npz(data + "/Encoders7.npz", arrays, true);
   std::string out;
-  EXPECT_EQ(slam::test::run(app + " --ini " + dir + "/run.ini --out " + dir + "/out --quiet", &out), 1) << out;
-  EXPECT_NE(out.find("slam_app: error: " + dir + "/data: scan "), std::string::npos) << out;
-  EXPECT_NE(out.find("implausibly far away"), std::string::npos) << out;
+  // [odometry] max_speed holds such an interval at the previous speeds (the
+  // fault suite checks that). Lifted, the jump reaches the SLAM stage, whose
+  // memory check refuses maps of that size before allocating anything (the
+  // filter's own map guard is tested in rbpf_slam_test): a clear error, not
+  // std::terminate.
+  EXPECT_EQ(slam::test::run(app + " --ini " + dir + "/run.ini --set odometry.max_speed=1e12 --out " + dir +
+                                "/out --quiet",
+                            &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("slam_app: error: [slam] resolution = 0.05 m: maps of the "), std::string::npos) << out;
+  EXPECT_NE(out.find("(or check the odometry)"), std::string::npos) << out;
   EXPECT_EQ(out.find("terminate"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/out/trajectory.tum"));
 }

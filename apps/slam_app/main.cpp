@@ -8,13 +8,33 @@
 #include <iostream>
 #include <sstream>
 
+#include "slam/io/error.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "slam/pipeline/pipeline.hpp"
+#include "slam/pipeline/recording.hpp"
 
 namespace {
 
+// SIGINT (Ctrl-C) and SIGTERM (timeout, schedulers, docker stop) alike stop
+// the run at the next scan; it still writes everything for the part processed.
 std::atomic<bool> g_stop{false};
-void on_sigint(int) { g_stop = true; }
+volatile std::sig_atomic_t g_signal = 0;
+void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop = true;
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // reads and writes in progress complete
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+const char* signal_name() { return g_signal == SIGTERM ? "SIGTERM" : "SIGINT"; }
+int signal_exit_code() { return 128 + (g_signal ? g_signal : SIGINT); }
 
 std::string ini_keys_help() {
   slam::pipeline::Config defaults;
@@ -44,20 +64,32 @@ int main(int argc, char** argv) {
     throw CLI::Success();
   }, "Print every key as a commented ini file (config/reference.ini) and exit");
   cli.footer(ini_keys_help());
+  install_stop_handlers();
   CLI11_PARSE(cli, argc, argv);
   try {
     auto config = slam::pipeline::load_config(ini_path, sets);
     if (!out_dir.empty()) config.output.dir = out_dir;
     config.quiet = quiet;
-    std::signal(SIGINT, on_sigint);
-    slam::parallel::Arena(config.run.threads).run([&] { slam::pipeline::Pipeline(config).run(&g_stop); });
+    try {
+      slam::parallel::Arena(config.run.threads).run([&] { slam::pipeline::Pipeline(config).run(&g_stop); });
+    } catch (const std::bad_alloc&) {
+      throw slam::io::InputError(config.input.path +
+                                 ": out of memory while processing it (lower [slam] particles or raise [slam] "
+                                 "resolution; the previous outputs in " + config.output.dir + " are unchanged)");
+    }
+  } catch (const slam::pipeline::Interrupted& e) {
+    std::cerr << "slam_app: " << e.what() << " (" << signal_name() << "): nothing written\n";
+    return signal_exit_code();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "slam_app: error: out of memory (lower [slam] particles or raise [slam] resolution)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "slam_app: error: " << e.what() << "\n";
     return 1;
   }
   if (g_stop) {
-    std::cerr << "interrupted: outputs cover the part processed\n";
-    return 130;
+    std::cerr << "interrupted (" << signal_name() << "): outputs cover the part processed\n";
+    return signal_exit_code();
   }
   return 0;
 }

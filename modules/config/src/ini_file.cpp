@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -22,6 +23,7 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 IniFile IniFile::read(const std::string& path) {
+  if (std::filesystem::is_directory(path)) io::fail(path, "is a directory, not an ini file");
   std::ifstream in(path);
   if (!in) io::fail(path, "ini file not found or unreadable");
   std::stringstream text;
@@ -44,6 +46,15 @@ IniFile::IniFile(IniFile&&) noexcept = default;
 
 void IniFile::set(const std::string& section, const std::string& key, const std::string& value) {
   ini_->write(section, key, value);
+  overridden_.insert(section + "/" + key);
+}
+
+bool IniFile::overridden(const std::string& section, const std::string& key) const {
+  return overridden_.count(section + "/" + key) > 0;
+}
+
+std::string IniFile::where(const std::string& section, const std::string& key) const {
+  return overridden(section, key) ? "--set " + section + "." + key : name_ + ": [" + section + "] " + key;
 }
 
 bool IniFile::has(const std::string& section, const std::string& key) const { return ini_->keyExists(section, key); }
@@ -72,7 +83,7 @@ std::string IniFile::text(const std::string& section, const std::string& key) {
 }
 
 void IniFile::fail(const std::string& section, const std::string& key, const std::string& what) const {
-  io::fail(name_, "[" + section + "] " + key + ": " + what);
+  throw io::InputError(where(section, key) + ": " + what);
 }
 
 double IniFile::number(const std::string& section, const std::string& key, const std::string& text) const {
@@ -83,8 +94,8 @@ double IniFile::number(const std::string& section, const std::string& key, const
   } catch (...) {
     used = 0;
   }
-  if (text.empty() || used != text.size() || !std::isfinite(v))
-    fail(section, key, "expected a finite number, got '" + text + "'");
+  if (text.empty() || used != text.size()) fail(section, key, "expected a number, got '" + text + "'");
+  if (!std::isfinite(v)) fail(section, key, "expected a finite number, got '" + text + "'");
   return v;
 }
 

@@ -34,7 +34,7 @@ TEST(IniFile, ValuesLoseTheirCommentsAndSpaces) {
 
 TEST(IniFile, ErrorsNameTheFileSectionAndKey) {
   IniFile ini("a.ini", "[s]\nx = 1\n");
-  EXPECT_EQ(error_of([&] { ini.number("s", "x", "1.5m"); }), "a.ini: [s] x: expected a finite number, got '1.5m'");
+  EXPECT_EQ(error_of([&] { ini.number("s", "x", "1.5m"); }), "a.ini: [s] x: expected a number, got '1.5m'");
   EXPECT_EQ(error_of([&] { ini.number("s", "x", "nan"); }), "a.ini: [s] x: expected a finite number, got 'nan'");
   EXPECT_EQ(error_of([&] { ini.integer("s", "x", "2.5"); }), "a.ini: [s] x: expected an integer, got '2.5'");
   EXPECT_EQ(error_of([&] { ini.boolean("s", "x", "maybe"); }), "a.ini: [s] x: expected true or false, got 'maybe'");
@@ -42,6 +42,16 @@ TEST(IniFile, ErrorsNameTheFileSectionAndKey) {
             "b.ini: line 7: [s] x: key given twice");
   EXPECT_NE(error_of([] { IniFile::read("/nonexistent/c.ini"); }).find("/nonexistent/c.ini: ini file not found"),
             std::string::npos);
+}
+
+TEST(IniFile, ErrorsAboutAnOverrideNameTheSet) {
+  IniFile ini("a.ini", "[s]\nx = 1\n");
+  ini.set("s", "x", "fast");
+  ini.set("s", "typo", "1");
+  EXPECT_EQ(error_of([&] { ini.number("s", "x", "fast"); }), "--set s.x: expected a number, got 'fast'");
+  ini.text("s", "x");
+  EXPECT_EQ(error_of([&] { ini.check_all_read({"s"}); }), "--set s.typo: unknown key");
+  EXPECT_FALSE(ini.overridden("s", "absent"));
 }
 
 TEST(IniFile, KeysAndSectionsNobodyReadAreErrors) {

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "slam/io/error.hpp"
+
 namespace slam::config {
 namespace {
 
@@ -71,6 +73,10 @@ void OptionTable::load_entry(IniFile& ini, const Entry& e, const std::string& ba
                              const std::vector<std::string>& cwd_keys) const {
   const std::string raw = ini.text(e.section, e.key);
   if (raw.empty()) {
+    // "--set slam.particles=" asks for something; keeping the default silently would not be it.
+    if (ini.overridden(e.section, e.key))
+      throw io::InputError(ini.where(e.section, e.key) + "=: empty value (leave the --set out to keep the default " +
+                           (e.default_text.empty() ? std::string("\"\"") : e.default_text) + ")");
     if (e.required) ini.fail(e.section, e.key, "required key is missing");
     return;
   }

@@ -71,6 +71,20 @@ TEST(OptionTable, ErrorsNameTheKey) {
   EXPECT_EQ(load(d, "[nosuch]\nkey = 1\n[demo]\ndata = a\n"), "x.ini: unknown section [nosuch] (see --help)");
 }
 
+TEST(OptionTable, AnEmptyOverrideIsAnError) {
+  Demo d;
+  IniFile ini("x.ini", "[demo]\ndata = a\n");
+  ini.set("demo", "count", "");
+  std::string error;
+  try {
+    table_of(d).load(ini, "/base", {"demo.count"});
+  } catch (const io::InputError& e) {
+    error = e.what();
+  }
+  EXPECT_EQ(error, "--set demo.count=: empty value (leave the --set out to keep the default " + std::to_string(d.count) +
+                       ")");
+}
+
 TEST(OptionTable, HelpAndReferenceIniComeFromTheDeclarations) {
   Demo d;
   const OptionTable t = table_of(d);

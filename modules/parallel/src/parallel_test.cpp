@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <mutex>
+#include <new>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -47,6 +48,10 @@ TEST(ForEach, AWorkersExceptionReachesTheCaller) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "bad item 57");
   }
+  // Out of memory in a particle's update is a std::bad_alloc the app turns
+  // into its message; it must arrive as itself, not end in std::terminate.
+  EXPECT_THROW(arena.run([] { for_each(100, [](std::size_t i) { if (i == 3) throw std::bad_alloc(); }); }),
+               std::bad_alloc);
 }
 
 TEST(Ordered, MergesInIndexOrderWhateverTheThreads) {

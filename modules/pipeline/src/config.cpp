@@ -12,7 +12,7 @@ config::OptionTable option_table(Config& c) {
   t.add_section("robot", "Sensor mounting on the robot body (x forward, y left, z up; metres, radians).", c.robot);
   t.add_section("carmen", "CARMEN logs only.", c.carmen);
   t.add_section("rosbag", "ROS bags only (input.format = rosbag): ROS 1 .bag, or a ROS 2 sqlite3 bag (folder, metadata.yaml or .db3).", c.rosbag);
-  t.add_section("odometry", "Encoders + IMU to motion (ECE276A).", c.odometry);
+  t.add_section("odometry", "Encoders + IMU to motion (ECE276A); max_speed applies to every format.", c.odometry);
   t.add_section("motion_noise", "Odometry noise of the particle filter's prediction.", c.motion_noise);
   t.section("output", "Where results go.").path("dir", c.output.dir, "Output folder (created; --out overrides).");
   t.section("run", "How the run uses the machine.")

@@ -8,6 +8,8 @@
 #include "map_outputs.hpp"
 #include "refine_stage.hpp"
 #include "slam/io/atomic_file.hpp"
+#include "slam/io/error.hpp"
+#include "slam/io/output_folder.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/pipeline/recording.hpp"
 #include "slam_stage.hpp"
@@ -32,13 +34,15 @@ struct Run {
 };
 
 /// The filter over the scans, then the pose graph and the map rebuilt on it.
-void estimate_trajectory(const Config& c, const Recording& rec, const RunContext& ctx, Run& run) {
+void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
   const auto& log = rec.log;
   run.estimate = rec.dead_reckoning;  // replaced by the stages that run
   const bool with_lidar = c.input.use_lidar && !log.scans.empty();
   if (c.slam.enabled && with_lidar) {
     auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx);
     run.estimate = std::move(slam.trajectory);
+    // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
+    if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
     run.stages["slam_s"] = slam.seconds;
     run.slam = std::move(slam.summary);
     run.have_map = true, run.map_geo = slam.map_geo;
@@ -79,10 +83,28 @@ Json summary(const Config& c, const Recording& rec, const Run& run, bool interru
 }  // namespace
 
 void Pipeline::run(const std::atomic<bool>* stop) {
+  // The output folder is checked before any work; the run writes into its
+  // staging folder, which replaces the previous outputs as a set at the end.
+  io::OutputFolder output(config_.output.dir);
+  try {
+    run_into(output, stop);
+  } catch (const io::InputError& e) {
+    // Name the output file where it was going, not where it was staged.
+    std::string m = e.what();
+    const std::string& staged = output.staging();
+    for (std::size_t p; (p = m.find(staged)) != std::string::npos;) m.replace(p, staged.size(), output.dir());
+    throw io::InputError(m);
+  }
+}
+
+void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop) {
   const Config& c = config_;
   const auto t_start = Clock::now();
-  const RunContext ctx{c.output.dir, c.quiet, stop};
-  const Recording rec = load_recording(c);
+  const RunContext ctx{output.staging(), c.quiet, stop};
+  Recording rec = load_recording(c, stop);
+  if (output.stale_removed() > 0)
+    rec.log.warnings.push_back(c.output.dir + ": removed " + std::to_string(output.stale_removed()) +
+                               " temporary files or folders that a killed run left behind");
   Run run;
   run.stages["load_s"] = rec.load_seconds;
   run.stages["odometry_s"] = rec.odometry_seconds;
@@ -91,8 +113,7 @@ void Pipeline::run(const std::atomic<bool>* stop) {
   estimate_trajectory(c, rec, ctx, run);
 
   auto t0 = Clock::now();
-  std::filesystem::create_directories(c.output.dir);
-  const std::string dir = c.output.dir + "/";
+  const std::string dir = ctx.dir + "/";
   io::write_tum(dir + "trajectory.tum", to_tum(run.estimate), "final estimate, one row per lidar (else encoder) stamp");
   io::write_tum(dir + "dead_reckoning.tum", to_tum(rec.dead_reckoning), "dead reckoning from encoders + IMU");
   write_path_image(dir + "path.png", rec.dead_reckoning, run.estimate);
@@ -106,8 +127,9 @@ void Pipeline::run(const std::atomic<bool>* stop) {
   }
   const bool interrupted = ctx.stopped();
   io::write_text_file(dir + "summary.json", summary(c, rec, run, interrupted, seconds_since(t_start)).dump() + "\n");
+  output.commit();
   if (!c.quiet)
-    std::cerr << "wrote " << run.estimate.size() << " poses to " << dir << "trajectory.tum; final pose "
+    std::cerr << "wrote " << run.estimate.size() << " poses to " << c.output.dir << "/trajectory.tum; final pose "
               << run.estimate.back().pose << "; path " << rec.path_length << " m\n";
 }
 

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/log_checks.hpp"
 #include "slam/io/rawlog.hpp"
 #include "slam/io/rosbag.hpp"
 #include "slam/odometry/scan_odometry.hpp"
@@ -83,7 +86,11 @@ void clip(io::SensorLog& log, double max_seconds) {
 void wheel_odometry(const Config& c, Recording& r) {
   odometry::OdometryOptions oo = c.odometry;
   oo.use_imu = c.input.use_imu && !r.log.imu.empty();
-  const auto steps = odometry::motion_steps(r.log, oo, &r.imu_fallback);
+  odometry::MotionStats motion;
+  const auto steps = odometry::motion_steps(r.log, oo, &motion);
+  odometry::check_motion(motion, steps.size(), oo, r.log.files.encoders.empty() ? r.log.source : r.log.files.encoders,
+                         r.log.warnings);
+  r.imu_fallback = motion.imu_fallback_steps;
   const auto odom = odometry::dead_reckoning(steps);
   if (odom.empty()) io::fail(r.log.source, "no encoder samples to process");
   r.path_length = odometry::path_length(steps);
@@ -101,17 +108,29 @@ void report_odometry(const Config& c, Recording& r) {
   r.dead_reckoning = odometry::odometry_at_scans(r.log, bag || c.carmen.odometry == "odom",
                                                  bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
                                                  bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
+  double fastest = 0;
+  if (const std::size_t jumps = odometry::limit_speed(r.dead_reckoning, c.odometry.max_speed, &fastest))
+    r.log.warnings.push_back(std::filesystem::path(r.log.source).filename().string() + ": " + std::to_string(jumps) +
+                             " of " + std::to_string(r.dead_reckoning.size() - 1) +
+                             " odometry steps between scans move faster than [odometry] max_speed (up to " +
+                             std::to_string(std::lround(fastest)) + " m/s); they were taken as no motion");
   for (std::size_t i = 1; i < r.dead_reckoning.size(); ++i)
     r.path_length += r.dead_reckoning[i].pose.distanceTo(r.dead_reckoning[i - 1].pose);
 }
 
 }  // namespace
 
-Recording load_recording(const Config& c) {
+Recording load_recording(const Config& c, const std::atomic<bool>* stop) {
   Recording r;
   auto t0 = Clock::now();
-  r.log = load_log(c);
+  try {
+    r.log = load_log(c);
+  } catch (const std::bad_alloc&) {
+    io::fail(c.input.path, "out of memory while loading (a corrupt file declaring more data than it holds?)");
+  }
+  if (stop && *stop) throw Interrupted("interrupted while loading the data");
   clip(r.log, c.input.max_seconds);
+  io::check_log(r.log);
   r.load_seconds = seconds_since(t0);
   t0 = Clock::now();
   if (c.input.format == "ece276a") wheel_odometry(c, r);

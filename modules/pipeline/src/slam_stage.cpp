@@ -1,5 +1,11 @@
 #include "slam_stage.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -8,6 +14,7 @@
 #include "progress.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/tum.hpp"
+#include "slam/pipeline/recording.hpp"
 #include "slam/rbpf/rbpf_slam.hpp"
 #include "trajectory_output.hpp"
 
@@ -42,12 +49,76 @@ Json filter_summary(const rbpf::RbpfSlam& slam, std::size_t out_of_order, const 
   return j;
 }
 
+std::string gib(double bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return buf;
+}
+
+// Physical memory, or the address-space limit if lower.
+double available_memory() {
+  double bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  rlimit as{};
+  if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(as.rlim_cur));
+  return bytes;
+}
+
+/// Width and height (m) of the box around the odometry and the beam end
+/// points seen from it: the least the filter's maps span. {-1, -1} without scans.
+std::pair<double, double> scan_extent(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+                                      const std::vector<odometry::TimedPose>& odometry) {
+  double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  auto add = [&](double x, double y) {
+    x0 = std::min(x0, x), x1 = std::max(x1, x);
+    y0 = std::min(y0, y), y1 = std::max(y1, y);
+  };
+  for (std::size_t i = 0; i < odometry.size() && i < log.scans.size(); ++i) {
+    const auto& p = odometry[i].pose;
+    add(p.x(), p.y());
+    const auto& s = *log.scans[i];
+    const std::size_t n = s.getScanSize();
+    const mrpt::poses::CPose3D sensor = mrpt::poses::CPose3D(p) + s.sensorPose;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = s.getScanRange(k);
+      if (!s.getScanRangeValidity(k) || !(r > fo.map.min_range) || !(r < fo.map.max_range)) continue;
+      const double a = n > 1 ? -0.5 * s.aperture + s.aperture * double(k) / double(n - 1) : 0.0;
+      const double b = sensor.yaw() + (s.rightToLeft ? a : -a);
+      add(sensor.x() + r * std::cos(b), sensor.y() + r * std::sin(b));
+    }
+  }
+  if (x0 > x1) return {-1, -1};
+  return {x1 - x0, y1 - y0};
+}
+
+// Options no machine here can run (a billion particles, a micrometre grid)
+// are refused before anything is allocated, naming the key to change.
+void check_memory(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+                  const std::vector<odometry::TimedPose>& odometry) {
+  const auto [w, h] = scan_extent(fo, log, odometry);
+  if (w < 0) return;
+  const double need = rbpf::RbpfSlam::memory_lower_bound(fo, w, h), have = available_memory();
+  if (need <= have) return;
+  const double particles_alone = rbpf::RbpfSlam::memory_lower_bound(fo, 0, 0);
+  char area[96];
+  std::snprintf(area, sizeof area, "%.0f x %.0f m", w, h);
+  if (particles_alone > have / 2)
+    throw std::runtime_error("[slam] particles = " + std::to_string(fo.particles) + ": the filter needs at least " +
+                             gib(need) + ", more than the " + gib(have) + " available; lower [slam] particles");
+  char res[32];
+  std::snprintf(res, sizeof res, "%g", fo.map.resolution);
+  throw std::runtime_error("[slam] resolution = " + std::string(res) + " m: maps of the " + area +
+                           " the scans cover need at least " + gib(need) + " for " + std::to_string(fo.particles) +
+                           " particles, more than the " + gib(have) +
+                           " available; raise [slam] resolution (or check the odometry)");
+}
+
 }  // namespace
 
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
                                const RunContext& run) {
   const auto t_start = Clock::now();
+  check_memory(o.filter, log, odometry_at_scans);
   rbpf::RbpfSlam slam(o.filter, noise);
   const std::string dir = run.dir + "/";
   std::filesystem::create_directories(dir);
@@ -75,8 +146,9 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   progress.finish();
   SlamStageResult result;
   result.trajectory = slam.best_trajectory();
+  if (result.trajectory.empty() && run.stopped()) throw Interrupted("interrupted before the first scan");
   if (result.trajectory.empty()) io::fail(log.source, "no scans were processed by the SLAM stage");
-  result.map_geo = write_map_outputs(dir, slam.best_map(), dead_reckoning, result.trajectory);
+  result.map_geo = write_map_outputs(run.dir, slam.best_map(), dead_reckoning, result.trajectory);
   io::write_tum(dir + "trajectory_online.tum", to_tum(slam.online_trajectory()),
                 "online SLAM estimate (" + o.filter.online_estimate + " particle as known at each stamp)");
   result.summary = filter_summary(slam, out_of_order, result.map_geo);

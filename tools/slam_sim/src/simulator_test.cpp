@@ -205,7 +205,7 @@ TEST(Simulator, BadIniNamesFileSectionAndKey) {
     std::string ini, expect;
   };
   const std::vector<Case> cases = {
-      {test_worlds::room() + "\n[lidar]\nrange_noise = abc\n", "[lidar] range_noise: expected a finite number, got 'abc'"},
+      {test_worlds::room() + "\n[lidar]\nrange_noise = abc\n", "[lidar] range_noise: expected a number, got 'abc'"},
       {test_worlds::room() + "\n[lidar]\nrange_nosie = 0.1\n", "[lidar] range_nosie: unknown key"},
       {test_worlds::room() + "\n[lidr]\nx = 1\n", "unknown section [lidr]"},
       {test_worlds::room("[motion]\nwaypoints = 1 2 3\n"), "[motion] waypoints: expected at least two 'x y' pairs"},
@@ -226,7 +226,7 @@ TEST(Simulator, BadIniNamesFileSectionAndKey) {
   test::write_file(dir + "/bad.ini", cases[0].ini);
   std::string text;
   EXPECT_EQ(test::run(std::string(SLAM_SIM_EXE) + " --ini " + dir + "/bad.ini --out " + dir + "/o", &text), 1);
-  EXPECT_NE(text.find("range_noise: expected a finite number, got 'abc'"), std::string::npos) << text;
+  EXPECT_NE(text.find("range_noise: expected a number, got 'abc'"), std::string::npos) << text;
   EXPECT_NE(test::run(std::string(SLAM_SIM_EXE) + " --ini " + dir + "/missing.ini --out " + dir + "/o", &text), 0);
   EXPECT_NE(text.find("missing.ini: ini file not found"), std::string::npos) << text;
 }

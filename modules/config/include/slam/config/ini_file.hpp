@@ -14,7 +14,7 @@ namespace slam::config {
 /// by MRPT): ';' or '#' start a comment, after a value too; a key given twice
 /// in a section, a value that does not parse in full, and a key or section
 /// nobody read are errors. Every error is an io::InputError naming the file,
-/// the section and the key.
+/// the section and the key (or the --set that gave the key).
 class IniFile {
  public:
   /// Reads a file; errors name it.
@@ -25,8 +25,12 @@ class IniFile {
   IniFile(IniFile&&) noexcept;
 
   const std::string& name() const { return name_; }
-  /// Sets a value (a command-line override).
+  /// Sets a value (a command-line override, "--set section.key=value"):
+  /// errors about that key name the --set, not the file.
   void set(const std::string& section, const std::string& key, const std::string& value);
+  bool overridden(const std::string& section, const std::string& key) const;
+  /// "<file>: [section] key", or "--set section.key" for an override.
+  std::string where(const std::string& section, const std::string& key) const;
 
   bool has(const std::string& section, const std::string& key) const;
   std::vector<std::string> sections() const;
@@ -47,7 +51,8 @@ class IniFile {
   void check_repeated_keys(const std::string& text) const;
   std::string name_;
   std::unique_ptr<mrpt::config::CConfigFileMemory> ini_;
-  std::set<std::string> read_;  // "section/key"
+  std::set<std::string> read_;        // "section/key"
+  std::set<std::string> overridden_;  // "section/key"
 };
 
 }  // namespace slam::config

@@ -13,7 +13,9 @@ namespace slam::odometry {
 /// pose stored with each scan. `repair_reversing` as in
 /// from_odometry_observations. With `use_imu` and IMU samples the reports'
 /// heading changes come from the gyro (with_imu_heading, low-passed at
-/// imu_cutoff_hz). Repairs and IMU gaps are reported in log.warnings.
+/// imu_cutoff_hz). Where most scan stamps repeat, the reports cannot be placed
+/// and the stored poses are used. Repairs, IMU gaps and that fallback are
+/// reported in log.warnings.
 /// Throws io::InputError when the log has no odometry at all.
 std::vector<TimedPose> odometry_at_scans(io::SensorLog& log, bool prefer_reports, bool repair_reversing,
                                          bool use_imu = false, double imu_cutoff_hz = 0);

@@ -3,6 +3,10 @@
 
 #include "slam/pipeline/config.hpp"
 
+namespace slam::io {
+class OutputFolder;
+}
+
 namespace slam::pipeline {
 
 /// A whole run, as KISS-ICP's facade composes its steps: load the recording
@@ -16,12 +20,15 @@ class Pipeline {
  public:
   explicit Pipeline(Config config) : config_(std::move(config)) {}
 
-  /// Runs it all. A set `stop` (SIGINT) ends the filter early; everything is
-  /// still written for the part processed. Throws on bad input (io::InputError
-  /// naming the file and the problem).
+  /// Runs it all. A set `stop` (SIGINT, SIGTERM) ends the filter early;
+  /// everything is still written for the part processed. The outputs replace
+  /// the folder's previous ones as a set (io::OutputFolder), or not at all.
+  /// Throws on bad input (io::InputError naming the file and the problem),
+  /// Interrupted (recording.hpp) when stopped before there is anything to write.
   void run(const std::atomic<bool>* stop = nullptr);
 
  private:
+  void run_into(io::OutputFolder& output, const std::atomic<bool>* stop);
   Config config_;
 };
 

@@ -1,5 +1,7 @@
 #pragma once
+#include <atomic>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
 #include "slam/io/sensor_log.hpp"
@@ -22,8 +24,18 @@ struct Recording {
   double load_seconds = 0, odometry_seconds = 0;
 };
 
-/// Loads the [input] data with the [robot] mount, clips it and selects the
-/// odometry as above. Throws io::InputError naming the file on bad input.
-Recording load_recording(const Config& config);
+/// Thrown when a stop request leaves nothing to write (it came while the
+/// data was loading): the run ends without outputs, and no input is blamed.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Loads the [input] data with the [robot] mount, clips it, checks it
+/// (io::check_log) and selects the odometry as above; impossible odometry
+/// steps ([odometry] max_speed) are warned about in log.warnings. Throws
+/// io::InputError naming the file on bad input, Interrupted when `stop` was
+/// set while loading.
+Recording load_recording(const Config& config, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace slam::pipeline
