@@ -18,6 +18,11 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(ZLIB REQUIRED)
 find_package(fastcdr REQUIRED)
+find_package(SQLite3 REQUIRED)
+# ROS 1 bag storage as modules/io links it (see there why not find_package).
+set(ROS1_INCLUDE_DIRS /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
+    /usr/include/rcutils /usr/include/ament_index_cpp)
+set(ROS1_LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader)
 
 set(IO ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/io)
 set(TEXTURE ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/texture)
@@ -71,6 +76,26 @@ target_link_libraries(fuzz_rawlog PRIVATE fuzz_io_rawlog)
 target_compile_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
 
+# The bag readers (ROS 1 through the uninstrumented rosbag_storage, ROS 2
+# through sqlite3 + Fast-CDR): our code instrumented, the libraries sanitised
+# only where they call into it.
+add_library(fuzz_io_bag STATIC
+  ${IO}/src/error.cpp
+  ${IO}/src/atomic_file.cpp
+  ${IO}/src/ros_messages.cpp
+  ${IO}/src/bag_file.cpp
+  ${IO}/src/bag_ros1.cpp
+  ${IO}/src/bag_ros2.cpp
+)
+target_include_directories(fuzz_io_bag PUBLIC ${IO}/include PRIVATE ${ROS1_INCLUDE_DIRS})
+target_link_libraries(fuzz_io_bag PUBLIC ${IO_LIBS} fastcdr SQLite::SQLite3 ${ROS1_LIBRARIES})
+target_compile_options(fuzz_io_bag PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
+target_link_options(fuzz_io_bag PUBLIC ${SANITIZE})
+add_executable(fuzz_bag fuzz_bag.cpp)
+target_link_libraries(fuzz_bag PRIVATE fuzz_io_bag)
+target_compile_options(fuzz_bag PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_bag PRIVATE -fsanitize=fuzzer)
+
 # Writes the seed corpora (small valid inputs) with the io writers; not
 # instrumented.
 add_library(seeds_io STATIC
@@ -83,8 +108,11 @@ add_library(seeds_io STATIC
   ${IO}/src/rawlog.cpp
   ${IO}/src/images.cpp
   ${IO}/src/ros_messages.cpp
+  ${IO}/src/bag_file.cpp
+  ${IO}/src/bag_ros1.cpp
+  ${IO}/src/bag_ros2.cpp
 )
-target_include_directories(seeds_io PUBLIC ${IO}/include)
-target_link_libraries(seeds_io PUBLIC ${IO_LIBS} fastcdr)
+target_include_directories(seeds_io PUBLIC ${IO}/include PRIVATE ${ROS1_INCLUDE_DIRS})
+target_link_libraries(seeds_io PUBLIC ${IO_LIBS} fastcdr SQLite::SQLite3 ${ROS1_LIBRARIES})
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE seeds_io)

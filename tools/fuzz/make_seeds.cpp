@@ -1,6 +1,7 @@
 // Writes small valid inputs for the fuzz targets, and libFuzzer dictionaries:
 //   make_seeds DIR -> DIR/npy/*.npy DIR/npz/*.npz DIR/carmen/*.clf DIR/cdr/*
-//                     DIR/png/*.png DIR/rawlog/*.rawlog DIR/*.dict
+//                     DIR/png/*.png DIR/rawlog/*.rawlog DIR/bag/*.bag
+//                     DIR/*.dict
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include "slam/io/bag_file.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/npy.hpp"
 #include "slam/io/npz.hpp"
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path dir = argv[1];
-  for (const char* sub : {"npy", "npz", "carmen", "cdr", "png", "rawlog"}) fs::create_directories(dir / sub);
+  for (const char* sub : {"npy", "npz", "carmen", "cdr", "png", "rawlog", "bag"}) fs::create_directories(dir / sub);
 
   const std::map<std::string, NpyArray> arrays = {
       {"f64", NpyArray::from_double({1.5, -2.0, 3.25}, {3})},
@@ -137,6 +139,28 @@ int main(int argc, char** argv) {
   cdr_imu.angular_velocity.z = 0.1;
   cdr_seed("imu", 3, cdr_imu);
 
+  // Bags of both kinds with one message of each type (a .db3 without its
+  // metadata.yaml is read, as a recorder's unfinished bag is).
+  const auto bag_seed = [&](const fs::path& path, slam::io::BagFormat format) {
+    auto bag = slam::io::BagWriter::create(path.string(), format);
+    bag->write("/scan", 1600000000000005000, cdr_scan);
+    bag->write("/odom", 1600000000000006000, cdr_odom);
+    bag->write("/tf", 1600000000000007000, cdr_tf);
+    bag->write("/tf_static", 1600000000000000000, cdr_tf);
+    bag->write("/imu", 1600000000000008000, cdr_imu);
+    bag->write("/scan", 1600000000100005000, cdr_scan);
+    bag->close();
+  };
+  bag_seed(dir / "bag" / "ros1.bag", slam::io::BagFormat::ros1);
+  bag_seed(dir / "ros2_bag", slam::io::BagFormat::ros2);
+  for (const auto& e : fs::directory_iterator(dir / "ros2_bag"))
+    if (e.path().extension() == ".db3") fs::copy_file(e.path(), dir / "bag" / "ros2.bag");
+  fs::remove_all(dir / "ros2_bag");
+  write(dir / "bag.dict",
+        "\"#ROSBAG V2.0\\x0a\"\n\"SQLite format 3\\x00\"\n\"op=\"\n\"topic=\"\n\"conn=\"\n\"time=\"\n"
+        "\"chunk_pos=\"\n\"compression=\"\n\"none\"\n\"bz2\"\n\"lz4\"\n\"size=\"\n\"index_pos=\"\n"
+        "\"conn_count=\"\n\"chunk_count=\"\n\"md5sum=\"\n\"type=\"\n\"message_definition=\"\n"
+        "\"sensor_msgs/LaserScan\"\n\"\\xff\\xff\\xff\\x7f\"\n");
   write(dir / "npy.dict",
         "\"\\x93NUMPY\"\n\"'descr'\"\n\"'fortran_order'\"\n\"'shape'\"\n\"True\"\n\"False\"\n\"'<f8'\"\n\"'>i2'\"\n"
         "\"'|b1'\"\n\"(\"\n\")\"\n\",\"\n\"{\"\n\"}\"\n");

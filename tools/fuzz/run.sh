@@ -23,7 +23,7 @@ mkdir -p "$work"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=()
-for target in npy npz carmen cdr png rawlog; do
+for target in npy npz carmen cdr png rawlog bag; do
   dict=()
   [ "$target" = npz ] && dict=(-dict="$work/seeds/npy.dict")
   [ -f "$work/seeds/$target.dict" ] && dict=(-dict="$work/seeds/$target.dict")

@@ -10,8 +10,11 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
 
 #include "bag_backends.hpp"
 #include "slam/io/error.hpp"
@@ -169,11 +172,184 @@ sensor_msgs::Imu ros1(const ros::Imu& i) {
   return m;
 }
 
+// --- record structure ----------------------------------------------------------
+//
+// rosbag_storage trusts the lengths and positions in the file: a record header
+// that declares 4 GiB is allocated before it is read, a chunk's declared size
+// is allocated to decompress into, and the index may point anywhere (found by
+// tools/fuzz/fuzz_bag). So the records are walked first, reading lengths and
+// headers only (format 2.0: <header_len><header><data_len><data>), and a bag
+// whose lengths, positions or counts do not add up is refused before
+// rosbag_storage opens it.
+
+constexpr std::uint32_t kMaxRecordHeader = 1u << 20;  // rosbag's own headers are < 1 KiB
+// A chunk's declared uncompressed size: rosbag writes 768 KiB chunks; more than
+// this floor must be backed by its compressed bytes.
+constexpr std::uint64_t kChunkSizeFloor = 64ull << 20;
+constexpr std::uint64_t kMaxChunkRatio = 1000;
+
+enum Op : std::uint8_t { kMessage = 2, kBagHeader = 3, kIndexData = 4, kChunk = 5, kChunkInfo = 6, kConnection = 7 };
+
+class RecordWalk {
+ public:
+  explicit RecordWalk(std::string path) : path_(std::move(path)), in_(path_, std::ios::binary) {
+    if (!in_) fail(path_, std::string("cannot open: ") + std::strerror(errno));
+    size_ = static_cast<std::uint64_t>(fs::file_size(path_));
+  }
+
+  void check() {
+    std::uint64_t pos = 13;  // after "#ROSBAG V2.0\n"
+    Fields bag = record(pos, size_, "the bag header");
+    if (op(bag, pos) != kBagHeader) corrupt(pos, "the first record is not the bag header");
+    const std::uint64_t index_pos = u64(bag, "index_pos", pos);
+    if (index_pos == 0) return;  // unindexed: rosbag_storage says so, with the remedy
+    const std::uint64_t conn_count = u32(bag, "conn_count", pos), chunk_count = u32(bag, "chunk_count", pos);
+    pos = next_;
+    std::set<std::uint64_t> chunk_starts;
+    std::uint64_t connections = 0, chunk_infos = 0, chunk_size = 0;
+    std::set<std::uint64_t> chunk_records;  // record offsets inside the last uncompressed chunk
+    bool chunk_plain = false, index_seen = false;
+    while (pos < size_) {
+      if (pos == index_pos) index_seen = true;
+      Fields f = record(pos, size_, "a record");
+      const std::uint64_t data = data_pos_, end = next_;
+      switch (op(f, pos)) {
+        case kChunk: {
+          chunk_starts.insert(pos);
+          chunk_size = u32(f, "size", pos);
+          const std::string compression = text(f, "compression", pos);
+          const std::uint64_t stored = end - data;
+          chunk_plain = compression == "none";
+          if (chunk_plain && chunk_size != stored)
+            corrupt(pos, "an uncompressed chunk declares " + std::to_string(chunk_size) + " bytes and holds " +
+                             std::to_string(stored));
+          if (!chunk_plain && chunk_size > std::max(kChunkSizeFloor, kMaxChunkRatio * stored))
+            corrupt(pos, "a " + compression + " chunk of " + std::to_string(stored) + " bytes declares " +
+                             std::to_string(chunk_size) + " bytes uncompressed");
+          chunk_records.clear();
+          if (chunk_plain)
+            for (std::uint64_t inner = data; inner < end; inner = next_) {
+              chunk_records.insert(inner - data);
+              const Fields g = record(inner, end, "a record inside a chunk");
+              const std::uint8_t o = op(g, inner);
+              if (o != kMessage && o != kConnection) corrupt(inner, "a chunk holds a record of op " + std::to_string(o));
+            }
+          break;
+        }
+        case kIndexData: {
+          const std::uint64_t count = u32(f, "count", pos);
+          if (chunk_starts.empty()) corrupt(pos, "index data before any chunk");
+          if (end - data != 12 * count)
+            corrupt(pos, "index data for " + std::to_string(count) + " messages holds " + std::to_string(end - data) +
+                             " bytes");
+          for (std::uint64_t k = 0; k < count; ++k) {
+            const std::uint64_t offset = read_u32(data + 12 * k + 8);
+            const bool ok = chunk_plain ? chunk_records.count(offset) > 0 : offset + 8 <= chunk_size;
+            if (!ok) corrupt(pos, "index entry " + std::to_string(k) + " points outside its chunk's records");
+          }
+          break;
+        }
+        case kChunkInfo: {
+          ++chunk_infos;
+          if (!chunk_starts.count(u64(f, "chunk_pos", pos))) corrupt(pos, "chunk info points at no chunk");
+          if (end - data != 8 * std::uint64_t{u32(f, "count", pos)}) corrupt(pos, "chunk info of the wrong size");
+          break;
+        }
+        case kConnection: ++connections; break;
+        default: corrupt(pos, "a top-level record of op " + std::to_string(op(f, pos)));
+      }
+      pos = end;
+    }
+    index_seen = index_seen || pos == index_pos;  // a bag of no messages: the index is empty, at the end
+    if (!index_seen) corrupt(index_pos, "the bag header's index position is not a record");
+    if (connections != conn_count || chunk_infos != chunk_count)
+      corrupt(index_pos, "the bag header counts " + std::to_string(conn_count) + " connections and " +
+                             std::to_string(chunk_count) + " chunks; the index has " + std::to_string(connections) +
+                             " and " + std::to_string(chunk_infos));
+  }
+
+ private:
+  using Fields = std::map<std::string, std::string>;
+
+  [[noreturn]] void corrupt(std::uint64_t pos, const std::string& what) const {
+    fail(path_, "not a readable ROS 1 bag (truncated or corrupt?): record at byte " + std::to_string(pos) + ": " + what);
+  }
+  std::string read(std::uint64_t pos, std::uint64_t n) {
+    std::string out(n, '\0');
+    in_.seekg(static_cast<std::streamoff>(pos));
+    in_.read(out.data(), static_cast<std::streamsize>(n));
+    if (static_cast<std::uint64_t>(in_.gcount()) != n) corrupt(pos, "cannot read " + std::to_string(n) + " bytes");
+    return out;
+  }
+  std::uint32_t read_u32(std::uint64_t pos) {
+    const std::string b = read(pos, 4);
+    std::uint32_t v = 0;
+    std::memcpy(&v, b.data(), 4);  // little-endian, as the format and every ROS host
+    return v;
+  }
+  // Reads the record at `pos`, which must end by `limit`; sets data_pos_ and next_.
+  Fields record(std::uint64_t pos, std::uint64_t limit, const char* what) {
+    if (pos + 4 > limit) corrupt(pos, std::string(what) + " is cut off");
+    const std::uint64_t header_len = read_u32(pos);
+    if (header_len > kMaxRecordHeader) corrupt(pos, std::string(what) + " declares a header of " +
+                                                         std::to_string(header_len) + " bytes");
+    if (pos + 8 + header_len > limit) corrupt(pos, std::string(what) + "'s header runs past its end");
+    const std::string header = read(pos + 4, header_len);
+    data_pos_ = pos + 8 + header_len;
+    const std::uint64_t data_len = read_u32(pos + 4 + header_len);
+    if (data_pos_ + data_len > limit)
+      corrupt(pos, std::string(what) + " declares " + std::to_string(data_len) + " bytes of data, " +
+                       std::to_string(limit - data_pos_) + " are left");
+    next_ = data_pos_ + data_len;
+    Fields fields;
+    for (std::size_t at = 0; at < header.size();) {
+      std::uint32_t n = 0;
+      if (header.size() - at < 4) corrupt(pos, "a header field is cut off");
+      std::memcpy(&n, header.data() + at, 4);
+      at += 4;
+      if (n > header.size() - at) corrupt(pos, "a header field runs past the header");
+      const std::string field = header.substr(at, n);
+      at += n;
+      const auto eq = field.find('=');
+      if (eq == std::string::npos) corrupt(pos, "a header field without '='");
+      fields[field.substr(0, eq)] = field.substr(eq + 1);
+    }
+    return fields;
+  }
+  const std::string& value(const Fields& f, const char* name, std::size_t size, std::uint64_t pos) const {
+    const auto it = f.find(name);
+    if (it == f.end()) corrupt(pos, std::string("no '") + name + "' field");
+    if (size && it->second.size() != size) corrupt(pos, std::string("field '") + name + "' of the wrong size");
+    return it->second;
+  }
+  std::uint8_t op(const Fields& f, std::uint64_t pos) const {
+    return static_cast<std::uint8_t>(value(f, "op", 1, pos)[0]);
+  }
+  std::uint32_t u32(const Fields& f, const char* name, std::uint64_t pos) const {
+    std::uint32_t v = 0;
+    std::memcpy(&v, value(f, name, 4, pos).data(), 4);
+    return v;
+  }
+  std::uint64_t u64(const Fields& f, const char* name, std::uint64_t pos) const {
+    std::uint64_t v = 0;
+    std::memcpy(&v, value(f, name, 8, pos).data(), 8);
+    return v;
+  }
+  const std::string& text(const Fields& f, const char* name, std::uint64_t pos) const {
+    return value(f, name, 0, pos);
+  }
+
+  std::string path_;
+  std::ifstream in_;
+  std::uint64_t size_ = 0, data_pos_ = 0, next_ = 0;
+};
+
 // --- reader ----------------------------------------------------------------------
 
 class Ros1Reader : public BagReader {
  public:
   explicit Ros1Reader(std::string path) : path_(std::move(path)) {
+    RecordWalk(path_).check();
     try {
       bag_.open(path_, rosbag::bagmode::Read);
       rosbag::View all(bag_);

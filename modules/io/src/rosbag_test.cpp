@@ -331,6 +331,34 @@ TEST(Rosbag1, UnindexedBagFromACrashedRecorder) {
   EXPECT_TRUE(has(e, "rosbag reindex")) << e;
 }
 
+TEST(Rosbag1, LengthsPositionsAndCountsThatDoNotAddUpAreRefused) {
+  // rosbag_storage allocates what a record declares and seeks where the index
+  // points; such bags must be refused, naming the record, before it opens them.
+  const std::string dir = test::temp_dir("rosbag_structure");
+  record(dir + "/run.bag", io::BagFormat::ros1);
+  const std::string bag = read_all(dir + "/run.bag");
+  std::uint64_t index_pos = 0;
+  std::memcpy(&index_pos, bag.data() + bag_header_field(bag, "index_pos"), 8);
+  const auto refused = [&](std::string changed, const std::string& why) {
+    write_all(dir + "/bad.bag", changed);
+    const auto e = error_of([&] { load(dir + "/bad.bag"); });
+    EXPECT_TRUE(has(e, dir + "/bad.bag: not a readable ROS 1 bag")) << e;
+    EXPECT_TRUE(has(e, why)) << e;
+  };
+  std::string huge_header = bag;  // the first connection record declares a 4 GiB header
+  const std::uint32_t four_gib = 0xfffffff0u;
+  std::memcpy(&huge_header[index_pos], &four_gib, 4);
+  refused(huge_header, "declares a header of 4294967280 bytes");
+  std::string moved_index = bag;  // the index position one byte into a record
+  const std::uint64_t off_by_one = index_pos + 1;
+  std::memcpy(&moved_index[bag_header_field(bag, "index_pos")], &off_by_one, 8);
+  refused(moved_index, "index position is not a record");
+  std::string counts = bag;  // more chunks counted than the index has
+  const std::uint32_t many = 1000000;
+  std::memcpy(&counts[bag_header_field(bag, "chunk_count")], &many, 4);
+  refused(counts, "and 1000000 chunks; the index has");
+}
+
 TEST(Rosbag1, TruncatedAndNonBagFiles) {
   const std::string dir = test::temp_dir("rosbag_truncated");
   record(dir + "/run.bag", io::BagFormat::ros1);
