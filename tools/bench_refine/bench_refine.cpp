@@ -10,40 +10,37 @@
 //   --odom interp   odometry interpolated from the ODOM lines at each scan
 //                   stamp (default; fits the scans better where the FLASER
 //                   pose lags);  flaser: the pose stored with each scan.
-//   --set           overrides a RefineOptions field (names as in refine.hpp).
+//                   Reversing repaired as slam_app's [carmen] repair_reversing;
+//                   the odometry also predicts and pulls the matches, as in slam_app.
+//   --set           overrides a [refine] key of slam_app (see config/reference.ini).
 #include <cstdlib>
-#include <functional>
 #include <iostream>
-#include <map>
 #include <string>
 #include <vector>
 
+#include "slam/config/option_table.hpp"
 #include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/odometry/wheel_odometry.hpp"
+#include "slam/odometry/scan_odometry.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace {
 
 using slam::pose_graph::RefineOptions;
 
-std::map<std::string, std::function<void(RefineOptions&, double)>> option_table() {
-  std::map<std::string, std::function<void(RefineOptions&, double)>> t;
-#define SLAM_OPT(name) t[#name] = [](RefineOptions& o, double v) { o.name = static_cast<decltype(o.name)>(v); }
-  SLAM_OPT(keyframe_distance); SLAM_OPT(keyframe_angle); SLAM_OPT(min_range); SLAM_OPT(max_range);
-  SLAM_OPT(match_voxel); SLAM_OPT(grid_resolution); SLAM_OPT(grid_sigma); SLAM_OPT(local_map_keyframes);
-  SLAM_OPT(local_linear_window); SLAM_OPT(local_angular_window); SLAM_OPT(local_angular_step);
-  SLAM_OPT(local_prior_linear_sigma); SLAM_OPT(local_prior_angular_sigma); SLAM_OPT(local_min_score);
-  SLAM_OPT(submap_keyframes); SLAM_OPT(loop_every); SLAM_OPT(loop_search_radius); SLAM_OPT(loop_max_candidates);
-  SLAM_OPT(loop_min_gap); SLAM_OPT(loop_linear_window); SLAM_OPT(loop_angular_window); SLAM_OPT(loop_angular_step);
-  SLAM_OPT(loop_branch_depth); SLAM_OPT(loop_gate_xy); SLAM_OPT(loop_gate_per_m); SLAM_OPT(loop_confirm_keyframes); SLAM_OPT(loop_confirm_xy); SLAM_OPT(loop_confirm_phi); SLAM_OPT(loop_cached_submaps); SLAM_OPT(loop_min_score); SLAM_OPT(loop_min_eigen_ratio); SLAM_OPT(sequential_sigma_xy);
-  SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
-  SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
-  SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
-#undef SLAM_OPT
-  return t;
+/// Applies NAME=VALUE overrides to RefineOptions by their [refine] keys (the slam_app ones).
+void apply_overrides(RefineOptions& o, const std::vector<std::string>& sets) {
+  slam::config::OptionTable table;
+  table.add_section("refine", "", o);
+  slam::config::IniFile ini("--set", "");
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--set expects NAME=VALUE, got '" + kv + "'");
+    ini.set("refine", kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  table.load(ini, ".", {});
 }
 
 void write(const std::string& path, const std::vector<double>& t, const std::vector<mrpt::poses::CPose2D>& p) {
@@ -81,9 +78,9 @@ void write_map(const std::string& path, const std::vector<mrpt::poses::CPose2D>&
 
 int main(int argc, char** argv) {
   slam::io::CarmenOptions carmen;
-  std::string out, init_out, map_out, odom = "interp";
+  std::string out, init_out, init_in, map_out, odom = "interp";
   RefineOptions ro;
-  const auto table = option_table();
+  std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -96,18 +93,12 @@ int main(int argc, char** argv) {
     if (a == "--log") carmen.path = next();
     else if (a == "--out") out = next();
     else if (a == "--init-out") init_out = next();
+    else if (a == "--init") init_in = next();
     else if (a == "--map-out") map_out = next();
     else if (a == "--laser-x") carmen.laser_x = std::atof(next().c_str());
     else if (a == "--odom") odom = next();
     else if (a == "--set") {
-      const std::string kv = next();
-      const auto eq = kv.find('=');
-      const auto it = table.find(kv.substr(0, eq));
-      if (eq == std::string::npos || it == table.end()) {
-        std::cerr << "--set: unknown option '" << kv << "'\n";
-        return 2;
-      }
-      it->second(ro, std::atof(kv.c_str() + eq + 1));
+      sets.push_back(next());
     } else {
       std::cerr << "unknown argument '" << a << "'\n";
       return 2;
@@ -119,20 +110,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto log = slam::io::load_carmen(carmen);
-    const auto traj = slam::odometry::from_odometry_observations(log);
+    apply_overrides(ro, sets);
+    auto log = slam::io::load_carmen(carmen);
+    // The same odometry as slam_app with config/carmen.ini ([carmen] odometry, repair_reversing).
+    const auto odometry = slam::odometry::odometry_at_scans(log, odom == "interp", true);
+    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
     std::vector<mrpt::poses::CPose2D> poses;
-    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans;
+    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
     std::vector<double> stamps;
-    for (std::size_t i = 0; i < log.scans.size(); ++i) {
-      const double t = slam::io::to_seconds(log.scans[i]->timestamp);
-      stamps.push_back(t);
-      scans.push_back(log.scans[i]);
-      poses.push_back(odom == "interp" && !traj.empty() ? slam::odometry::interpolate(traj, t) : log.scan_odometry.at(i));
+    for (const auto& p : odometry) stamps.push_back(p.t), poses.push_back(p.pose);
+    std::vector<mrpt::poses::CPose2D> initial = poses;
+    if (!init_in.empty()) {
+      const auto rows = slam::io::read_tum(init_in);
+      if (rows.size() != poses.size()) slam::io::fail(init_in, "needs one pose per scan");
+      for (std::size_t i = 0; i < rows.size(); ++i) initial[i] = mrpt::poses::CPose2D(rows[i].pose);
     }
-    if (!init_out.empty()) write(init_out, stamps, poses);
+    if (!init_out.empty()) write(init_out, stamps, initial);
     slam::pose_graph::RefineStats st;
-    const auto refined = slam::pose_graph::refine_trajectory(poses, scans, ro, &st);
+    const auto refined = slam::pose_graph::refine_trajectory(initial, scans, ro, &st, poses, stamps);
     write(out, stamps, refined);
     if (!map_out.empty()) write_map(map_out, refined, scans, 0.1);
     std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges

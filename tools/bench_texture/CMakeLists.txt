@@ -6,10 +6,12 @@ target_link_libraries(texture_score PUBLIC opencv_core mrpt::poses PRIVATE openc
 slam_warnings(texture_score)
 
 add_executable(texture_error src/texture_error.cpp)
-target_link_libraries(texture_error PRIVATE texture_score slam::eval opencv_imgcodecs opencv_imgproc)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(texture_error PRIVATE texture_score slam::eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 slam_warnings(texture_error)
 
-slam_test(texture_error_test SOURCES src/texture_error_test.cpp LIBS texture_score slam::io opencv_imgcodecs)
+slam_test(texture_error_test SOURCES src/texture_error_test.cpp
+  LIBS texture_score slam::io opencv_imgcodecs nlohmann_json::nlohmann_json)
 if(TARGET texture_error_test)
   add_dependencies(texture_error_test texture_error)
   target_compile_definitions(texture_error_test PRIVATE TEXTURE_ERROR_EXE="$<TARGET_FILE:texture_error>")

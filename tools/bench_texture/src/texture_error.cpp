@@ -34,6 +34,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -61,28 +62,22 @@ void write_error_image(const std::string& path, const cv::Mat& err) {
   if (!cv::imwrite(path, out)) throw std::runtime_error(path + ": cannot write");
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.4f", v);
-  return b;
+using Json = nlohmann::ordered_json;  // the project's one JSON writer; NaN is written as null
+
+Json to_json(const slam::bench::Score& s, double resolution) {
+  Json o = {{"cells", s.cells},
+            {"cells_compared", s.compared},
+            {"mae_rgb", {s.mae_rgb[0], s.mae_rgb[1], s.mae_rgb[2]}},
+            {"mae", s.mae},
+            {"best_shift_m", {s.best_shift_x, s.best_shift_y}},
+            {"best_shift_cells", std::hypot(s.best_shift_x, s.best_shift_y) / resolution},
+            {"mae_at_best_shift", s.mae_at_best_shift}};
+  if (s.coverage >= 0) o["coverage"] = s.coverage;
+  o["off_floor"] = s.off_floor;
+  return o;
 }
 
-std::string to_json(const slam::bench::Score& s, double resolution) {
-  std::string o = "{\"cells\": " + std::to_string(s.cells) + ", \"cells_compared\": " + std::to_string(s.compared) +
-                  ", \"mae_rgb\": [" + num(s.mae_rgb[0]) + ", " + num(s.mae_rgb[1]) + ", " + num(s.mae_rgb[2]) +
-                  "], \"mae\": " + num(s.mae) + ", \"best_shift_m\": [" + num(s.best_shift_x) + ", " +
-                  num(s.best_shift_y) + "], \"best_shift_cells\": " +
-                  num(std::hypot(s.best_shift_x, s.best_shift_y) / resolution) +
-                  ", \"mae_at_best_shift\": " + num(s.mae_at_best_shift);
-  if (s.coverage >= 0) o += ", \"coverage\": " + num(s.coverage);
-  o += ", \"off_floor\": " + std::to_string(s.off_floor);
-  return o + "}";
-}
-
-std::string pose_json(const mrpt::poses::CPose2D& p) {
-  return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.phi()) + "]";
-}
+Json pose_json(const mrpt::poses::CPose2D& p) { return {p.x(), p.y(), p.phi()}; }
 
 }  // namespace
 
@@ -139,7 +134,7 @@ int main(int argc, char** argv) {
       floor = slam::bench::read_map_image(floor_path);
       options.floor = &floor;
     }
-    std::string out;
+    Json out;
     cv::Mat err;
     if (!estimate_path.empty()) {
       const auto est = slam::eval::sort_by_stamp(slam::eval::read_planar_tum(estimate_path));
@@ -152,19 +147,21 @@ int main(int argc, char** argv) {
       const double c = std::cos(e0.phi()), sn = std::sin(e0.phi());
       const mrpt::poses::CPose2D e0_inverse(-c * e0.x() - sn * e0.y(), sn * e0.x() - c * e0.y(), -e0.phi());
       frame = a.ground_truth.front().pose + e0_inverse;
-      out = "{\"placed\": " + to_json(slam::bench::score_texture(tex, truth, frame, options), tex.resolution) +
-            ", \"aligned\": " +
-            to_json(slam::bench::score_texture(tex, truth, ate.alignment, options, &err), tex.resolution) +
-            ", \"frame\": " + pose_json(frame) + ", \"alignment\": " + pose_json(ate.alignment) +
-            ", \"ate_m\": {\"aligned_mean\": " + num(ate.aligned.mean) + ", \"aligned_rmse\": " +
-            num(ate.aligned.rmse) + ", \"aligned_max\": " + num(ate.aligned.max) + ", \"unaligned_mean\": " +
-            num(ate.unaligned.mean) + ", \"aligned_rot_deg_mean\": " + num(ate.aligned_rot_deg.mean) + "}}";
+      out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options), tex.resolution);
+      out["aligned"] = to_json(slam::bench::score_texture(tex, truth, ate.alignment, options, &err), tex.resolution);
+      out["frame"] = pose_json(frame);
+      out["alignment"] = pose_json(ate.alignment);
+      out["ate_m"] = {{"aligned_mean", ate.aligned.mean},
+                      {"aligned_rmse", ate.aligned.rmse},
+                      {"aligned_max", ate.aligned.max},
+                      {"unaligned_mean", ate.unaligned.mean},
+                      {"aligned_rot_deg_mean", ate.aligned_rot_deg.mean}};
     } else {
-      out = "{\"placed\": " + to_json(slam::bench::score_texture(tex, truth, frame, options, &err), tex.resolution) +
-            ", \"frame\": " + pose_json(frame) + "}";
+      out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options, &err), tex.resolution);
+      out["frame"] = pose_json(frame);
     }
     if (!error_image_path.empty()) write_error_image(error_image_path, err);
-    std::printf("%s\n", out.c_str());
+    std::printf("%s\n", out.dump().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "texture_error: %s\n", e.what());
     return 1;

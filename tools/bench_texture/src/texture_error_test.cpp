@@ -2,6 +2,8 @@
 // must undo a rotated map that the start-pose placement gets wrong.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -51,18 +53,18 @@ void write_texture(const std::string& dir, const slam::bench::MapImage& truth, c
   std::ofstream(dir + "/texture.yaml") << "image: texture.png\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n";
 }
 
+// texture_error's output, parsed; NaN where the field is absent or null.
 double field(const std::string& json, const std::string& object, const std::string& key) {
-  const auto o = json.find("\"" + object + "\"");
-  const auto k = json.find("\"" + key + "\": ", o);
-  if (o == std::string::npos || k == std::string::npos) return NAN;
-  return std::stod(json.substr(k + key.size() + 4));
+  const auto j = nlohmann::json::parse(json, nullptr, false);
+  if (j.is_discarded() || !j.contains(object) || !j[object].contains(key) || !j[object][key].is_number()) return NAN;
+  return j[object][key].get<double>();
 }
 
 std::array<double, 3> array3(const std::string& json, const std::string& key) {
   std::array<double, 3> v{NAN, NAN, NAN};
-  const auto k = json.find("\"" + key + "\": [");
-  if (k == std::string::npos) return v;
-  std::sscanf(json.c_str() + k + key.size() + 5, "%lf, %lf, %lf", &v[0], &v[1], &v[2]);
+  const auto j = nlohmann::json::parse(json, nullptr, false);
+  if (j.is_discarded() || !j.contains(key) || !j[key].is_array() || j[key].size() != 3) return v;
+  for (int i = 0; i < 3; ++i) v[i] = j[key][i].get<double>();
   return v;
 }
 
