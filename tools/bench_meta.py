@@ -5,6 +5,7 @@ figure in the README can always be traced to a command and a machine state.
   import bench_meta; m = bench_meta.start(sys.argv); ...; bench_meta.finish(m)
   python3 tools/bench_meta.py start|finish FILE [ARGS...]   (for shell scripts)
 """
+import shlex
 import datetime, json, os, platform, subprocess, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -35,9 +36,11 @@ def load():
 def start(argv):
     rel = os.path.relpath(os.path.abspath(argv[0]), ROOT) if argv else ""
     return {
-        "command": " ".join([rel] + list(argv[1:])),
+        "command": shlex.join([rel] + list(argv[1:])),
         "commit": _git("rev-parse", "--short", "HEAD"),
-        "uncommitted_changes": bool(_git("status", "--porcelain", "--untracked-files=no")),
+        # Changes that can affect a result: the results files and the text around them cannot.
+        "uncommitted_changes": bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                                         ":(exclude)docs", ":(exclude)*.md")),
         "started_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "machine": {"cores": os.cpu_count(), "cpu": _cpu_model(),
                     "memory_gib": round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)},

@@ -34,8 +34,9 @@ def num(v, fmt):
 def slam_table(doc):
     r, meta = doc["results"], doc["meta"]
     runs = r["runs"]
-    out = [f"Measured by {provenance(meta)}. World `{r['world']}`: {r['lidar_scans']:,} lidar scans, "
-           f"{r['data_s']:.1f} s of data; wall time is the best of the repeats.".replace(",", " "), "",
+    scans = f"{r['lidar_scans']:,}".replace(",", " ")
+    out = [f"Measured by {provenance(meta)}. World `{r['world']}`: {scans} lidar scans, "
+           f"{r['data_s']:.1f} s of data; wall time is the best of the repeats.", "",
            "| run | wall s | CPU s | peak RSS MiB | ATE cm | dead reckoning ATE cm | true walls found / map walls on a true "
            "wall (within one cell) |",
            "|---|---|---|---|---|---|---|"]
