@@ -25,12 +25,14 @@ add_library(slam_io
   src/bag_ros1.cpp
   src/bag_ros2.cpp
   src/rosbag.cpp
+  src/format_detect.cpp
+  src/occupancy_grid.cpp
 )
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
 target_link_libraries(slam_io
   PUBLIC mrpt::obs mrpt::poses
-  PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc
+  PRIVATE mrpt::maps PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc
           SQLite::SQLite3 fastcdr ${ROS1_LIBRARIES})
 target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS})
 slam_warnings(slam_io)
@@ -41,4 +43,5 @@ slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
 slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
+slam_test(io_occupancy_grid_test SOURCES src/occupancy_grid_test.cpp src/format_detect_test.cpp LIBS slam::io mrpt::maps ZLIB::ZLIB)
 slam_test(io_rosbag_test SOURCES src/rosbag_test.cpp src/ros_messages_test.cpp LIBS slam::io)
