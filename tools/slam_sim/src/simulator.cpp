@@ -138,7 +138,8 @@ void remove_stale(const fs::path& dir, const std::string& prefix, std::size_t co
   }
 }
 
-std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderData& enc, const ImuData& imu) {
+std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderData& enc, const ImuData& imu,
+                       const std::vector<Jump>& jumps) {
   const auto& r = sc.robot;
   const auto& k = r.kinect;
   std::ostringstream j;
@@ -182,6 +183,11 @@ std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderDat
       << num(rp.length) << ", \"width\": " << num(rp.width) << ", \"yaw\": " << num(rp.yaw) << ", \"rise\": "
       << num(rp.rise) << ", \"flat\": " << num(rp.flat) << ", \"side_color\": " << rgb_json(rp.side_color) << "}";
   }
+  j << "],\n  \"teleports\": [";
+  auto pose = [](const mrpt::poses::CPose2D& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.phi()) + "]"; };
+  for (std::size_t i = 0; i < jumps.size(); ++i)
+    j << (i ? ", " : "") << "{\"stamp\": " << num(sc.start_time + jumps[i].t) << ", \"from\": " << pose(jumps[i].from)
+      << ", \"to\": " << pose(jumps[i].to) << "}";
   j << "],\n  \"min_clearance\": " << num(s.min_clearance) << "\n}\n";
   return j.str();
 }
@@ -209,9 +215,12 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
     auto prev = motion.pose2d(0);
     sum.min_clearance = std::numeric_limits<double>::infinity();
     double worst_t = 0;
+    std::size_t next_jump = 0;
     for (double t = 0.05; t <= motion.duration(); t += 0.05) {
       const auto p = motion.pose2d(t);
-      sum.path_length += std::hypot(p.x() - prev.x(), p.y() - prev.y());
+      bool jumped = false;  // a teleport is no travel
+      while (next_jump < motion.jumps().size() && motion.jumps()[next_jump].t <= t) ++next_jump, jumped = true;
+      if (!jumped) sum.path_length += std::hypot(p.x() - prev.x(), p.y() - prev.y());
       prev = p;
       const double c = clearance(sc.world, {p.x(), p.y()});
       if (c < sum.min_clearance) sum.min_clearance = c, worst_t = t;
@@ -329,7 +338,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   io::write_color_png((gt / "floor_texture.png").string(), tex);
   write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", floor.resolution, floor.origin, false,
                  "true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner");
-  io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu));
+  io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu, motion.jumps()));
   return sum;
 }
 

@@ -250,3 +250,39 @@ TEST(Simulator, ReplaysRealEncoderAndImuMotion) {
   for (std::size_t i = 0; i < enc.t.size(); ++i) sim_fr += 0.5 * (enc.counts[i] + enc.counts[2 * enc.t.size() + i]);
   EXPECT_NEAR(sim_fr / real_fr, 1.0, 0.01);
 }
+
+TEST(Simulator, TeleportMovesTheTruthButNotTheOdometry) {
+  const std::string dir = test::temp_dir("teleport");
+  const std::string motion = R"(
+[motion]
+waypoints = 1.0 1.0  5.0 1.0  5.0 2.6  1.0 2.6
+closed = false
+laps = 1
+start_pause = 0.5
+end_pause = 0.5
+teleport = 1 1.5 2.0 -90
+)";
+  test::write_file(dir + "/room.ini", test_worlds::room(motion));
+  const Scenario sc = load_scenario(dir + "/room.ini");
+  ASSERT_EQ(sc.motion.teleports.size(), 1u);
+  const TrueMotion m = make_motion(sc);
+  ASSERT_EQ(m.jumps().size(), 1u);
+  const Jump& j = m.jumps()[0];
+  EXPECT_NEAR(j.from.x(), 5.0, 0.2);  // reached waypoint 1 (5, 1)...
+  EXPECT_NEAR(j.from.y(), 1.0, 0.2);
+  EXPECT_NEAR(m.pose2d(j.t + 1e-6).x(), 1.5, 1e-6);  // ...and stood at (1.5, 2) facing -90 degrees
+  EXPECT_NEAR(m.pose2d(j.t + 1e-6).y(), 2.0, 1e-6);
+  EXPECT_NEAR(m.pose2d(j.t + 1e-6).phi(), -M_PI / 2, 1e-6);
+  // The wheels do not turn across the jump.
+  double r0, l0, r1, l1;
+  m.wheel_travel(j.t - 1e-3, r0, l0);
+  m.wheel_travel(j.t + 1e-3, r1, l1);
+  EXPECT_LT(std::abs(r1 - r0) + std::abs(l1 - l0), 1e-3);
+  // world.json lists it at its absolute stamp.
+  simulate(sc, dir + "/out", {});
+  const std::string world = read_all(dir + "/out/ground_truth/world.json");
+  EXPECT_NE(world.find("\"teleports\": [{\"stamp\": "), std::string::npos) << world;
+  // A waypoint index beyond the route is an error.
+  test::write_file(dir + "/bad.ini", test_worlds::room(motion.substr(0, motion.find("teleport")) + "teleport = 9 1 1 0\n"));
+  EXPECT_THROW(load_scenario(dir + "/bad.ini"), io::InputError);
+}

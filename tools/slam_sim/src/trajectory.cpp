@@ -105,6 +105,8 @@ TrueMotion waypoint_motion(const Scenario& sc) {
   const double dt = m.step;
   const double limit = 3600;  // s of simulated driving before giving up
   bool stopping = false;
+  std::vector<Jump> jumps;
+  const Teleport* jump = nullptr;  // due at this control step
   while (true) {
     double v_des = 0, w_des = 0;
     if (!stopping) {
@@ -113,11 +115,32 @@ TrueMotion waypoint_motion(const Scenario& sc) {
         const bool last = i + 1 == targets.size();
         if (dist < (last ? 0.05 : m.waypoint_tolerance)) {
           ++i;
+          for (const auto& tp : m.teleports)
+            if (static_cast<std::size_t>(tp.waypoint) == i) jump = &tp;
           continue;
         }
         break;
       }
       if (i == targets.size()) stopping = true;
+    }
+    if (jump) {
+      // Picked up: the robot stops, so the wheels and the gyro see nothing.
+      v = w = 0;
+      push(segs, sc.world, sc.robot, t, 0, 0);
+      ControlSegment& s = segs.back();
+      jumps.push_back({t, mrpt::poses::CPose2D(s.x, s.y, s.yaw), mrpt::poses::CPose2D(jump->to.x, jump->to.y, jump->yaw)});
+      s.x = jump->to.x;
+      s.y = jump->to.y;
+      s.yaw = mrpt::math::wrapToPi(jump->yaw);
+      double z, pitch, roll;
+      floor_attitude(sc.world, sc.robot, s.x, s.y, s.yaw, z, pitch, roll);
+      s.cos_pitch = std::cos(pitch);
+      x = s.x;
+      y = s.y;
+      yaw = s.yaw;
+      jump = nullptr;
+      t += dt;
+      continue;
     }
     if (!stopping) {
       const V2 tg = targets[i];
@@ -154,7 +177,9 @@ TrueMotion waypoint_motion(const Scenario& sc) {
                                 " within " + std::to_string(static_cast<int>(limit)) + " s");
   }
   push(segs, sc.world, sc.robot, t, 0, 0);
-  return TrueMotion(std::move(segs), t + m.end_pause, sc.world, sc.robot);
+  TrueMotion motion(std::move(segs), t + m.end_pause, sc.world, sc.robot);
+  motion.set_jumps(std::move(jumps));
+  return motion;
 }
 
 TrueMotion replay_motion(const Scenario& sc) {

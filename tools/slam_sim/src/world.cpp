@@ -423,6 +423,17 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override) {
     m.closed = ini.boolean("motion", "closed", m.closed);
     m.laps = ini.integer("motion", "laps", m.laps);
     if (m.laps < 1) ini.bad("motion", "laps", "must be at least 1");
+    const std::string tp = ini.str("motion", "teleport", "");
+    if (!tp.empty()) {
+      const auto v = ini.numbers("motion", "teleport", tp);
+      if (v.empty() || v.size() % 4) ini.bad("motion", "teleport", "expected groups of 'waypoint x y yaw_deg'");
+      const std::size_t reached = (wp.size() / 2 - 1 + (m.closed ? 1 : 0)) * static_cast<std::size_t>(m.laps);
+      for (std::size_t i = 0; i < v.size(); i += 4) {
+        if (v[i] < 1 || v[i] != std::floor(v[i]) || v[i] > static_cast<double>(reached))
+          ini.bad("motion", "teleport", "waypoint " + std::to_string(v[i]) + " is not one of 1.." + std::to_string(reached));
+        m.teleports.push_back({static_cast<int>(v[i]), {v[i + 1], v[i + 2]}, v[i + 3] * M_PI / 180});
+      }
+    }
   } else if (mode == "replay") {
     m.mode = MotionOptions::Mode::Replay;
     m.replay_encoders = resolve(ini_path, ini.str("motion", "encoders", ""));

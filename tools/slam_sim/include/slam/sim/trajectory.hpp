@@ -19,6 +19,12 @@ struct ControlSegment {
   double cos_pitch = 1;         ///< ground-plane share of the travel (ramps)
 };
 
+/// A kidnapping as it happened: at `t` the robot stood at `from` and was put at `to`.
+struct Jump {
+  double t = 0;  ///< s since the start of the run
+  mrpt::poses::CPose2D from, to;
+};
+
 /// The true motion of the robot over the run (times relative to its start).
 class TrueMotion {
  public:
@@ -32,11 +38,15 @@ class TrueMotion {
   mrpt::poses::CPose3D pose3d(double t) const;
   /// Cumulative true travel of the right and left wheels at t, m.
   void wheel_travel(double t, double& right, double& left) const;
+  /// The teleports ([motion] teleport), in time order.
+  const std::vector<Jump>& jumps() const { return jumps_; }
+  void set_jumps(std::vector<Jump> jumps) { jumps_ = std::move(jumps); }
 
  private:
   const ControlSegment& segment_at(double t) const;
   std::vector<ControlSegment> segments_;
   double duration_ = 0;
+  std::vector<Jump> jumps_;
   const World* world_;
   RobotOptions robot_;
 };

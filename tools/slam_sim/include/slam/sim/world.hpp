@@ -83,6 +83,15 @@ struct RobotOptions {
   texture::KinectModel kinect;  ///< intrinsics and extrinsics (defaults: published ones)
 };
 
+/// A kidnapping: on reaching waypoint `waypoint` (1 = the first one after
+/// the start, counted in driving order over all laps) the robot stops and is
+/// lifted to `to`, facing `yaw`; neither the wheels nor the IMU see it.
+struct Teleport {
+  int waypoint = 1;
+  V2 to;
+  double yaw = 0;  ///< rad
+};
+
 struct MotionOptions {
   enum class Mode { Waypoints, Replay } mode = Mode::Waypoints;
   std::vector<V2> waypoints;  ///< first one is the start position
@@ -95,6 +104,7 @@ struct MotionOptions {
   double waypoint_tolerance = 0.15;
   double start_pause = 1.0, end_pause = 1.0;  ///< s standing still at either end
   double step = 0.002;          ///< s, control period of the simulated controller
+  std::vector<Teleport> teleports;  ///< waypoint mode only
   // Replay of real encoder/IMU motion (paths resolved against the ini's folder).
   std::string replay_encoders, replay_imu;
   V2 replay_start;
