@@ -117,9 +117,10 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
 
 GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
                             const std::vector<mrpt::poses::CPose2D>& poses, const MapOptions& map,
-                            const MatchOptions& match, double min_distance, double min_angle) {
+                            const MatchOptions& match, double min_distance, double min_angle,
+                            const GridMap* base) {
   if (scans.size() != poses.size()) throw std::invalid_argument("map_from_trajectory: one pose per scan is needed");
-  GridMap grid(map.resolution);
+  GridMap grid = base ? *base : GridMap(map.resolution);
   const mrpt::poses::CPose2D* last = nullptr;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     if (last) {

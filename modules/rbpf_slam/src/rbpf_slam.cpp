@@ -41,12 +41,22 @@ RbpfSlam::RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& nois
   check(options_);
 }
 
+void RbpfSlam::start_from(const GridMap& map, const mrpt::poses::CPose2D& pose) {
+  if (!particles_.empty()) throw std::logic_error("RbpfSlam::start_from after the first scan");
+  if (std::abs(map.resolution() - options_.map.resolution) > 1e-9)
+    throw std::invalid_argument("RbpfSlam::start_from: the map's resolution differs from the filter's");
+  initial_map_ = std::make_shared<const GridMap>(map);
+  initial_pose_ = pose;
+}
+
 void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
-  GridMap first(options_.map.resolution);
-  insert_scan(first, scan, in.odometry, options_.map);
-  const auto node = std::make_shared<const PathNode>(PathNode{0, in.odometry, nullptr});
+  GridMap first = initial_map_ ? *initial_map_ : GridMap(options_.map.resolution);
+  const mrpt::poses::CPose2D start = initial_map_ ? initial_pose_ : in.odometry;
+  initial_map_.reset();
+  insert_scan(first, scan, start, options_.map);
+  const auto node = std::make_shared<const PathNode>(PathNode{0, start, nullptr});
   particles_.assign(static_cast<std::size_t>(options_.particles),
-                    Particle{in.odometry, 0.0, options_.single_map ? GridMap(options_.map.resolution) : first, node});
+                    Particle{start, 0.0, options_.single_map ? GridMap(options_.map.resolution) : first, node});
   if (options_.single_map) shared_map_ = first;
   odometry_at_update_ = in.odometry;
   stats_.updates = 1;

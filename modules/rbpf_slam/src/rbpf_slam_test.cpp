@@ -173,6 +173,42 @@ TEST(RbpfSlam, ParticlesShareMostMapTiles) {
   EXPECT_LT(all, 5 * one);  // ...but 10 particles cost far less than 10 maps: copy-on-write tiles
 }
 
+TEST(RbpfSlam, StartFromASavedMapContinuesItInItsFrame) {
+  const auto world = test::synthetic_room();
+  const auto path = test::loop_path();
+  const std::size_t half = path.size() / 2;
+  // Map the first half with exact odometry: its frame is the world's.
+  RbpfSlam first(small_options(), odometry::MotionNoise{});
+  for (std::size_t k = 0; k < half; ++k) first.process({0.1 * k, path[k], test::synthetic_scan(world, path[k])});
+  const GridMap saved = first.best_map();
+  // The second half's odometry starts at zero: a new log in its own frame.
+  RbpfSlam second(small_options(), odometry::MotionNoise{});
+  second.start_from(saved, path[half]);
+  const CPose2D origin = path[half];
+  for (std::size_t k = half; k < path.size(); ++k)
+    second.process({0.1 * k, (-origin) + path[k], test::synthetic_scan(world, path[k])});
+  const auto est = second.best_trajectory();
+  ASSERT_EQ(est.size(), path.size() - half);
+  double worst = 0;
+  for (std::size_t k = 0; k < est.size(); ++k) worst = std::max(worst, est[k].pose.distanceTo(path[half + k]));
+  EXPECT_LT(worst, 0.1) << "the new trajectory lies in the saved map's frame";
+  // The saved map's cells are still there; the new log only adds to them.
+  int cx0, cy0, cx1, cy1;
+  ASSERT_TRUE(saved.bounds(cx0, cy0, cx1, cy1));
+  std::size_t kept = 0, occupied = 0;
+  for (int y = cy0; y < cy1; ++y)
+    for (int x = cx0; x < cx1; ++x)
+      if (saved.at(x, y) > 100) {
+        ++occupied;
+        kept += second.best_map().at(x, y) > 100;
+      }
+  EXPECT_GT(occupied, 100u);
+  EXPECT_GT(static_cast<double>(kept), 0.95 * static_cast<double>(occupied));
+  EXPECT_THROW(second.start_from(saved, origin), std::logic_error);
+  RbpfSlam coarse(small_options(), odometry::MotionNoise{});
+  EXPECT_THROW(coarse.start_from(GridMap(0.1), origin), std::invalid_argument);
+}
+
 TEST(RbpfSlam, RejectsBadOptionsAndInput) {
   RbpfOptions o;
   o.particles = 0;

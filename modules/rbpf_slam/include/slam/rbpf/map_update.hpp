@@ -20,8 +20,10 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
 /// A map built from known poses (e.g. a refined trajectory): scan i is
 /// inserted at poses[i] whenever the robot moved `min_distance` or turned
 /// `min_angle` since the last inserted scan, as the filter inserts them.
+/// With `base` (a map being continued), the scans go into a copy of it.
 GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan::Ptr>& scans,
                             const std::vector<mrpt::poses::CPose2D>& poses, const MapOptions& map,
-                            const MatchOptions& match, double min_distance, double min_angle);
+                            const MatchOptions& match, double min_distance, double min_angle,
+                            const GridMap* base = nullptr);
 
 }  // namespace slam::rbpf

@@ -49,6 +49,11 @@ class RbpfSlam {
  public:
   RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& noise);
 
+  /// Continues a saved map: every particle starts with `map`, and the first
+  /// scan is taken at `pose` in the map's frame (instead of at its odometry
+  /// pose in a new map). Call before the first process().
+  void start_from(const GridMap& map, const mrpt::poses::CPose2D& pose);
+
   /// Processes one lidar stamp (stamps in increasing order).
   void process(const ScanInput& input);
 
@@ -91,6 +96,8 @@ class RbpfSlam {
   int threads_;
   std::vector<Particle> particles_;
   GridMap shared_map_;  // single_map mode
+  std::shared_ptr<const GridMap> initial_map_;  // start_from
+  mrpt::poses::CPose2D initial_pose_;
   std::vector<double> stamps_;
   std::vector<mrpt::poses::CPose2D> odometry_;
   mrpt::poses::CPose2D odometry_at_update_;
