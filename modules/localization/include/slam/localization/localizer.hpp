@@ -1,0 +1,102 @@
+#pragma once
+#include <mrpt/poses/CPose2D.h>
+
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "slam/localization/models.hpp"
+#include "slam/localization/options.hpp"
+#include "slam/odometry/motion_model.hpp"
+
+namespace slam::localization {
+
+/// The filter's answer at one stamp.
+struct Estimate {
+  mrpt::poses::CPose2D pose;  ///< the main cluster's mean (refined on the map once converged)
+  double xy_std = 0, theta_std = 0;  ///< the main cluster's spread
+  double weight = 0;        ///< the main cluster's share of the weight
+  double quality = 0;       ///< how well the scan fits the map at the main cluster (0..1)
+  std::size_t clusters = 0;
+  mrpt::poses::CPose2D second;  ///< the next heaviest cluster's mean (if clusters > 1)
+  double second_weight = 0;
+  bool converged = false;
+  bool ambiguous = false;   ///< a second cluster holds at least ConvergenceOptions::ambiguous_weight
+};
+
+/// One filter update, for the summary.
+struct UpdateRecord {
+  double t = 0;
+  double distance = 0;         ///< odometry travel since the first stamp, m
+  std::size_t particles = 0;   ///< particles weighted at this update
+  std::size_t resampled_to = 0;  ///< particles after it (= particles when not resampled)
+  std::size_t injected = 0;    ///< random particles among those (augmented MCL)
+  double ess = 0;
+  double quality = 0;          ///< the prior-weighted mean quality of all particles
+  double w_slow = 0, w_fast = 0;
+  Estimate estimate;
+};
+
+/// A change of the converged state; `update` indexes history(), and t /
+/// distance are those of the first update of the streak that decided it.
+struct ConvergenceEvent {
+  bool converged = false;  ///< true: converged; false: lost
+  std::size_t update = 0;
+  double t = 0, distance = 0;
+};
+
+/// Monte-Carlo localization on a known map (Dellaert, Fox, Burgard, Thrun
+/// 1999) with KLD-sampling and augmented-MCL recovery. Particles move at
+/// filter updates only (every update_distance / update_angle of odometry),
+/// by the odometry increment through the filter's motion model
+/// (odometry::MotionNoise); in between, the estimate follows the odometry.
+/// All randomness comes from one generator seeded by options.seed.
+class Localizer {
+ public:
+  /// `free_space` must outlive the localizer.
+  Localizer(const LocalizerOptions& options, const odometry::MotionNoise& noise, const FreeSpace& free_space);
+
+  /// Global localization: global_particles poses uniform over the free space.
+  void start_global();
+  /// Tracking: tracking_particles poses ~ N(pose, diag(sigma_xy^2, sigma_xy^2, sigma_theta^2)).
+  void start_at(const mrpt::poses::CPose2D& pose, double sigma_xy, double sigma_theta);
+
+  /// Whether the scan at `odometry` should update the filter (the first one after a start always does).
+  bool due(const mrpt::poses::CPose2D& odometry) const;
+  /// A stamp without an update: the estimate follows the odometry.
+  void follow(double t, const mrpt::poses::CPose2D& odometry);
+  /// A filter update with this stamp's scan.
+  void update(double t, const mrpt::poses::CPose2D& odometry, const ScanModel& scan);
+
+  const Estimate& estimate() const { return estimate_; }
+  bool converged() const { return converged_; }
+  /// The particle poses as of the last update, and their normalised weights.
+  const std::vector<mrpt::poses::CPose2D>& particles() const { return poses_; }
+  std::vector<double> weights() const;
+  const std::vector<UpdateRecord>& history() const { return history_; }
+  const std::vector<ConvergenceEvent>& events() const { return events_; }
+  double distance() const { return distance_; }
+  const LocalizerOptions& options() const { return options_; }
+
+ private:
+  void resample(const std::vector<double>& weights, double inject_share, UpdateRecord& record);
+  void judge(const Estimate& e, double w_avg, double t);
+
+  LocalizerOptions options_;
+  odometry::MotionNoise noise_;
+  const FreeSpace& free_space_;
+  std::mt19937_64 rng_;
+  std::vector<mrpt::poses::CPose2D> poses_;
+  std::vector<double> log_weights_;
+  bool started_ = false, updated_ = false;
+  mrpt::poses::CPose2D odometry_last_, odometry_at_update_, estimate_at_update_;
+  double distance_ = 0;
+  Estimate estimate_;
+  double w_slow_ = 0, w_fast_ = 0;
+  bool converged_ = false;
+  int good_run_ = 0, bad_run_ = 0;
+  std::vector<UpdateRecord> history_;
+  std::vector<ConvergenceEvent> events_;
+};
+
+}  // namespace slam::localization
