@@ -38,6 +38,7 @@ void check(const LocalizerOptions& o) {
   if (!(o.kld.bin_xy > 0) || !(o.kld.bin_theta > 0)) bad("kld_bin_xy and kld_bin_theta must be > 0");
   if (!(o.update_distance >= 0) || !(o.update_angle >= 0)) bad("update_distance and update_angle must be >= 0");
   if (!(o.resample_threshold >= 0 && o.resample_threshold <= 1)) bad("resample_threshold must lie in [0, 1]");
+  if (!(o.min_ess_share >= 0 && o.min_ess_share < 1)) bad("min_ess_share must lie in [0, 1)");
   const auto& r = o.recovery;
   if (!(r.alpha_slow > 0 && r.alpha_slow < r.alpha_fast && r.alpha_fast <= 1))
     bad("recovery needs 0 < alpha_slow < alpha_fast <= 1");
@@ -58,6 +59,7 @@ void Localizer::start_global() {
   poses_.resize(static_cast<std::size_t>(options_.global_particles));
   for (auto& p : poses_) p = free_space_.sample(rng_);
   log_weights_.assign(poses_.size(), 0.0);
+  rivals_.clear();
   started_ = true;
   updated_ = false;
 }
@@ -71,6 +73,7 @@ void Localizer::start_at(const mrpt::poses::CPose2D& pose, double sigma_xy, doub
     p = mrpt::poses::CPose2D(pose.x() + dx, pose.y() + dy, pose.phi() + dt);
   }
   log_weights_.assign(poses_.size(), 0.0);
+  rivals_.clear();
   started_ = true;
   updated_ = false;
 }
@@ -93,9 +96,9 @@ std::vector<double> Localizer::weights() const { return normalised(log_weights_)
 
 void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const ScanModel& scan) {
   if (!started_) throw std::logic_error("Localizer::update before start_global / start_at");
+  const mrpt::poses::CPose2D motion = odometry - odometry_at_update_;
   if (updated_) {
     distance_ += odometry.distanceTo(odometry_last_);
-    const mrpt::poses::CPose2D motion = odometry - odometry_at_update_;
     for (auto& p : poses_) p = p + noise_.sample(motion, rng_);
   }
   odometry_last_ = odometry_at_update_ = odometry;
@@ -108,8 +111,9 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     quality[i] = scores[i].quality;
     w_avg += prior[i] * quality[i];
-    log_weights_[i] += scores[i].log_likelihood;
   }
+  const double temperature = tempering(log_weights_, scores);
+  for (std::size_t i = 0; i < poses_.size(); ++i) log_weights_[i] += scores[i].log_likelihood / temperature;
   // Keep the log-weights bounded.
   const double top = *std::max_element(log_weights_.begin(), log_weights_.end());
   if (std::isfinite(top))
@@ -125,10 +129,12 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   rec.resampled_to = poses_.size();
   rec.ess = s2 > 0 ? 1.0 / s2 : 0.0;
   rec.quality = w_avg;
+  rec.temperature = temperature;
 
   // The estimate: the heaviest cluster.
   const auto& co = options_.convergence;
-  const auto clusters = find_clusters(poses_, w, &quality, co.cluster_xy, co.cluster_theta);
+  std::vector<std::size_t> labels;
+  const auto clusters = find_clusters(poses_, w, &quality, co.cluster_xy, co.cluster_theta, &labels);
   Estimate e;
   const Cluster& main = clusters.front();
   e.pose = main.mean;
@@ -136,11 +142,24 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   e.theta_std = main.theta_std;
   e.weight = main.weight;
   e.quality = main.quality;
+  e.best_quality = main.best_quality;
   e.clusters = clusters.size();
   if (clusters.size() > 1) {
     e.second = clusters[1].mean;
     e.second_weight = clusters[1].weight;
     e.ambiguous = clusters[1].weight >= co.ambiguous_weight;
+  }
+  // Rivals: look-alike places the main cloud may drop by chance.
+  update_rivals(motion, updated_, scan, e);
+  if (!converged_) spawn_rivals(clusters, labels, w);
+  for (const auto& r : rivals_) {
+    if (r.age < co.updates) continue;  // a rival counts once it has held for a few updates
+    ++e.rivals;
+    if (r.fit > e.rival_fit) {
+      e.rival_fit = r.fit;
+      if (!e.ambiguous) e.second = r.mean;
+    }
+    e.ambiguous = true;
   }
   judge(e, w_avg, t);
   e.converged = converged_;
@@ -162,6 +181,118 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   updated_ = true;
 }
 
+double Localizer::tempering(const std::vector<double>& log_weights, const std::vector<Score>& scores) const {
+  const double target = options_.min_ess_share * static_cast<double>(log_weights.size());
+  auto ess = [&](double t) {
+    std::vector<double> l(log_weights);
+    for (std::size_t i = 0; i < l.size(); ++i) l[i] += scores[i].log_likelihood / t;
+    double s2 = 0;
+    for (double x : normalised(l)) s2 += x * x;
+    return s2 > 0 ? 1.0 / s2 : 0.0;
+  };
+  if (target <= 1 || ess(1.0) >= target) return 1.0;
+  // ESS grows with the temperature: bisect on its logarithm.
+  double lo = 0, hi = std::log(1e6);
+  if (ess(std::exp(hi)) < target) return std::exp(hi);
+  for (int it = 0; it < 30; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (ess(std::exp(mid)) >= target ? hi : lo) = mid;
+  }
+  return std::exp(hi);
+}
+
+bool Localizer::distinct(const mrpt::poses::CPose2D& a, const mrpt::poses::CPose2D& b) const {
+  const auto& c = options_.convergence;
+  return std::hypot(a.x() - b.x(), a.y() - b.y()) > 2 * c.cluster_xy ||
+         std::abs(std::remainder(a.phi() - b.phi(), 2 * M_PI)) > 2 * c.cluster_theta;
+}
+
+void Localizer::update_rivals(const mrpt::poses::CPose2D& motion, bool moved, const ScanModel& scan,
+                              const Estimate& main) {
+  const auto& c = options_.convergence;
+  std::vector<Score> scores;
+  std::vector<double> quality;
+  // A rival starts from whatever particles the main cloud had there, often
+  // off its place: a floor on its motion noise lets it find the place.
+  odometry::MotionNoise roam = noise_;
+  roam.xy_min = std::max(roam.xy_min, 0.03);
+  roam.theta_min = std::max(roam.theta_min, 0.015);
+  for (auto& r : rivals_) {
+    if (moved)
+      for (auto& p : r.poses) p = p + roam.sample(motion, rng_);
+    scan.score(r.poses, scores);
+    const double temperature = tempering(r.log_weights, scores);
+    for (std::size_t i = 0; i < r.poses.size(); ++i) r.log_weights[i] += scores[i].log_likelihood / temperature;
+    const std::vector<double> w = normalised(r.log_weights);
+    quality.resize(scores.size());
+    for (std::size_t i = 0; i < scores.size(); ++i) quality[i] = scores[i].quality;
+    // One place: the whole set's mean and spread.
+    const auto all = find_clusters(r.poses, w, &quality, 1e9, 2 * M_PI);
+    r.mean = all.front().mean;
+    r.fit = all.front().best_quality;
+    r.xy_std = all.front().xy_std;
+    r.theta_std = all.front().theta_std;
+    ++r.age;
+    const bool good = r.fit >= c.min_quality && r.fit >= main.best_quality - c.rival_margin &&
+                      r.xy_std <= 2 * c.max_xy_std && r.theta_std <= 2 * c.max_theta_std;
+    r.bad = good || r.age <= c.updates ? 0 : r.bad + 1;  // a few updates' grace to settle
+    // Systematic resampling within the rival, at a fixed size.
+    double s2 = 0;
+    for (double x : w) s2 += x * x;
+    if (1.0 / s2 < 0.5 * static_cast<double>(r.poses.size())) {
+      std::uniform_real_distribution<double> u01(0.0, 1.0);
+      std::vector<mrpt::poses::CPose2D> next;
+      const double step = 1.0 / static_cast<double>(r.poses.size());
+      double u = u01(rng_) * step, acc = w[0];
+      std::size_t i = 0;
+      for (std::size_t j = 0; j < r.poses.size(); ++j, u += step) {
+        while (i + 1 < w.size() && acc < u) acc += w[++i];
+        next.push_back(r.poses[i]);
+      }
+      r.poses = std::move(next);
+      r.log_weights.assign(r.poses.size(), 0.0);
+    }
+  }
+  // Failed rivals, and rivals that became the main cloud, are dropped.
+  rivals_.erase(std::remove_if(rivals_.begin(), rivals_.end(),
+                               [&](const Rival& r) { return r.bad >= c.updates || !distinct(r.mean, main.pose); }),
+                rivals_.end());
+}
+
+void Localizer::spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
+                             const std::vector<double>& w) {
+  const auto& c = options_.convergence;
+  for (std::size_t k = 1; k < clusters.size(); ++k) {
+    if (static_cast<int>(rivals_.size()) >= c.max_rivals) return;
+    const Cluster& cl = clusters[k];
+    if (cl.weight < c.ambiguous_weight) break;  // heaviest first
+    if (!distinct(cl.mean, clusters.front().mean)) continue;
+    bool known = false;
+    for (const auto& r : rivals_) known = known || !distinct(r.mean, cl.mean);
+    if (known) continue;
+    // The cluster's particles, resampled systematically to the rival's size.
+    std::vector<std::size_t> members;
+    double total = 0;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      if (labels[i] == k) members.push_back(i), total += w[i];
+    if (members.empty() || !(total > 0)) continue;
+    Rival r;
+    const auto n = static_cast<std::size_t>(std::max(1, c.rival_particles));
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const double step = total / static_cast<double>(n);
+    double u = u01(rng_) * step, acc = w[members[0]];
+    std::size_t m = 0;
+    for (std::size_t j = 0; j < n; ++j, u += step) {
+      while (m + 1 < members.size() && acc < u) acc += w[members[++m]];
+      r.poses.push_back(poses_[members[m]]);
+    }
+    r.log_weights.assign(n, 0.0);
+    r.mean = cl.mean;
+    r.fit = cl.best_quality;
+    rivals_.push_back(std::move(r));
+  }
+}
+
 void Localizer::judge(const Estimate& e, double w_avg, double t) {
   const auto& c = options_.convergence;
   if (!updated_) {
@@ -171,7 +302,7 @@ void Localizer::judge(const Estimate& e, double w_avg, double t) {
     w_fast_ += options_.recovery.alpha_fast * (w_avg - w_fast_);
   }
   const bool good = e.weight >= c.min_weight && e.xy_std <= c.max_xy_std && e.theta_std <= c.max_theta_std &&
-                    e.quality >= c.min_quality;
+                    e.quality >= c.min_quality && e.rivals == 0;
   // The event is dated at the first update of the streak that decided it.
   const std::size_t index = history_.size();  // this update's index
   auto event = [&](bool converged) {

@@ -43,15 +43,15 @@ class NearTruth : public ScanModel {
   bool symmetric_;
 };
 
-struct Run {
+struct Drive {
   std::vector<double> errors;  // estimate vs truth after each scan
   CPose2D last_truth;
 };
 
 // Drives a 2 m-radius circle at 5 cm per scan; the odometry is exact, but
 // a kidnapping at scan `kidnap_at` moves the robot without it seeing.
-Run drive(Localizer& loc, int scans, bool symmetric, int kidnap_at = -1) {
-  Run run;
+Drive drive(Localizer& loc, int scans, bool symmetric, int kidnap_at = -1) {
+  Drive run;
   CPose2D truth(3, 3, 0), odometry(0, 0, 0);
   const CPose2D step(0.05, 0, 0.025);
   for (int k = 0; k < scans; ++k) {
@@ -78,7 +78,7 @@ TEST(Localizer, GlobalLocalizationConvergesAndShrinksTheCloud) {
   Rectangle space;
   Localizer loc(options(), odometry::MotionNoise{}, space);
   loc.start_global();
-  const Run run = drive(loc, 240, false);
+  const Drive run = drive(loc, 240, false);
   ASSERT_FALSE(loc.events().empty());
   EXPECT_TRUE(loc.events().front().converged);
   EXPECT_LT(loc.events().front().distance, 5.0);
@@ -95,7 +95,7 @@ TEST(Localizer, TrackingFromAGivenPoseStaysConverged) {
   Rectangle space;
   Localizer loc(options(), odometry::MotionNoise{}, space);
   loc.start_at(CPose2D(3.2, 2.9, 0.05), 0.3, 0.1);
-  const Run run = drive(loc, 200, false);
+  const Drive run = drive(loc, 200, false);
   ASSERT_EQ(loc.events().size(), 1u);
   EXPECT_LT(loc.events().front().distance, 0.5);
   double worst = 0;
@@ -111,8 +111,9 @@ TEST(Localizer, ASymmetricWorldStaysAmbiguous) {
   EXPECT_FALSE(loc.converged());
   EXPECT_TRUE(loc.events().empty());
   EXPECT_TRUE(loc.estimate().ambiguous);
-  EXPECT_GT(loc.estimate().second_weight, 0.2);
-  // The two modes are the half-turn images of each other.
+  // The main cloud may drop one look-alike place by chance; a rival keeps following it.
+  EXPECT_GE(loc.estimate().rivals, 1u);
+  // The two places are the half-turn images of each other.
   const CPose2D& a = loc.estimate().pose;
   const CPose2D& b = loc.estimate().second;
   EXPECT_NEAR(a.x() + b.x(), 20, 0.3);
@@ -123,7 +124,7 @@ TEST(Localizer, RecoversFromAKidnapping) {
   Rectangle space;
   Localizer loc(options(), odometry::MotionNoise{}, space);
   loc.start_at(CPose2D(3, 3, 0), 0.1, 0.05);
-  const Run run = drive(loc, 600, false, 200);
+  const Drive run = drive(loc, 600, false, 200);
   // Converged, lost after the kidnapping, converged again.
   ASSERT_GE(loc.events().size(), 3u);
   EXPECT_TRUE(loc.events()[0].converged);
@@ -143,7 +144,7 @@ TEST(Localizer, WithoutRecoveryAKidnappedFilterStaysLost) {
   o.recovery.enabled = false;
   Localizer loc(o, odometry::MotionNoise{}, space);
   loc.start_at(CPose2D(3, 3, 0), 0.1, 0.05);
-  const Run run = drive(loc, 600, false, 200);
+  const Drive run = drive(loc, 600, false, 200);
   EXPECT_GT(run.errors.back(), 1.0);
 }
 
@@ -152,7 +153,7 @@ TEST(Localizer, SameSeedSameResult) {
   Localizer a(options(), odometry::MotionNoise{}, space), b(options(), odometry::MotionNoise{}, space);
   a.start_global();
   b.start_global();
-  const Run ra = drive(a, 100, false), rb = drive(b, 100, false);
+  const Drive ra = drive(a, 100, false), rb = drive(b, 100, false);
   EXPECT_EQ(ra.errors, rb.errors);
   ASSERT_EQ(a.history().size(), b.history().size());
   for (std::size_t i = 0; i < a.history().size(); ++i) EXPECT_EQ(a.history()[i].particles, b.history()[i].particles);

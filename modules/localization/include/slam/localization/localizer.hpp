@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "slam/localization/clusters.hpp"
 #include "slam/localization/models.hpp"
 #include "slam/localization/options.hpp"
 #include "slam/odometry/motion_model.hpp"
@@ -16,12 +17,16 @@ struct Estimate {
   mrpt::poses::CPose2D pose;  ///< the main cluster's mean (refined on the map once converged)
   double xy_std = 0, theta_std = 0;  ///< the main cluster's spread
   double weight = 0;        ///< the main cluster's share of the weight
-  double quality = 0;       ///< how well the scan fits the map at the main cluster (0..1)
+  double quality = 0;       ///< how well the scan fits the map at the main cluster (0..1), weighted mean
+  double best_quality = 0;  ///< ... at its best particle
   std::size_t clusters = 0;
-  mrpt::poses::CPose2D second;  ///< the next heaviest cluster's mean (if clusters > 1)
+  mrpt::poses::CPose2D second;  ///< the next heaviest cluster's mean (if clusters > 1), else the best rival's
   double second_weight = 0;
+  std::size_t rivals = 0;   ///< look-alike places followed on their own that still fit (see ConvergenceOptions)
+  double rival_fit = 0;     ///< the best rival's fit (at its best particle)
   bool converged = false;
-  bool ambiguous = false;   ///< a second cluster holds at least ConvergenceOptions::ambiguous_weight
+  /// A second cluster holds at least ConvergenceOptions::ambiguous_weight, or a rival still fits.
+  bool ambiguous = false;
 };
 
 /// One filter update, for the summary.
@@ -32,6 +37,7 @@ struct UpdateRecord {
   std::size_t resampled_to = 0;  ///< particles after it (= particles when not resampled)
   std::size_t injected = 0;    ///< random particles among those (augmented MCL)
   double ess = 0;
+  double temperature = 1;      ///< likelihood tempering (1 = none)
   double quality = 0;          ///< the prior-weighted mean quality of all particles
   double w_slow = 0, w_fast = 0;
   Estimate estimate;
@@ -79,8 +85,23 @@ class Localizer {
   const LocalizerOptions& options() const { return options_; }
 
  private:
+  // A look-alike place followed by its own small particle set.
+  struct Rival {
+    std::vector<mrpt::poses::CPose2D> poses;
+    std::vector<double> log_weights;
+    mrpt::poses::CPose2D mean;
+    double fit = 0, xy_std = 0, theta_std = 0;
+    int age = 0, bad = 0;
+  };
   void resample(const std::vector<double>& weights, double inject_share, UpdateRecord& record);
+  void update_rivals(const mrpt::poses::CPose2D& motion, bool moved, const ScanModel& scan, const Estimate& main);
+  void spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
+                    const std::vector<double>& weights);
+  bool distinct(const mrpt::poses::CPose2D& a, const mrpt::poses::CPose2D& b) const;
   void judge(const Estimate& e, double w_avg, double t);
+  /// The temperature (>= 1) that keeps the ESS of `log_weights` plus the
+  /// scores at min_ess_share after weighting.
+  double tempering(const std::vector<double>& log_weights, const std::vector<Score>& scores) const;
 
   LocalizerOptions options_;
   odometry::MotionNoise noise_;
@@ -95,6 +116,7 @@ class Localizer {
   double w_slow_ = 0, w_fast_ = 0;
   bool converged_ = false;
   int good_run_ = 0, bad_run_ = 0;
+  std::vector<Rival> rivals_;
   std::vector<UpdateRecord> history_;
   std::vector<ConvergenceEvent> events_;
 };

@@ -40,6 +40,14 @@ struct ConvergenceOptions {
   int updates = 3;               ///< ...for this many updates in a row
   /// A second cluster with at least this share of the weight makes the cloud ambiguous.
   double ambiguous_weight = 0.1;
+  /// Such a cluster is also followed on its own (a rival, rival_particles
+  /// strong) for as long as it explains the scans nearly as well as the main
+  /// one (within rival_margin of its fit): a cloud converges only once every
+  /// rival has failed, so a symmetric building stays ambiguous even after
+  /// the main cloud has lost one of the look-alike places by chance.
+  int rival_particles = 300;
+  int max_rivals = 4;
+  double rival_margin = 0.05;
 };
 
 /// Monte-Carlo localization on a known map.
@@ -48,6 +56,12 @@ struct LocalizerOptions {
   double update_distance = 0.2;   ///< m of odometry travel between filter updates
   double update_angle = 0.1;      ///< rad of odometry rotation between filter updates
   double resample_threshold = 0.5;  ///< resample when ESS < this share of the particles
+  /// Likelihood tempering: an update whose weights would leave fewer than
+  /// this share of the particles effective (ESS) takes its likelihood to the
+  /// power 1 / T, T chosen so they do not. A first scan against 30 000
+  /// scattered particles otherwise keeps one of them and with it one of two
+  /// equally good places; several scans then decide, as they should.
+  double min_ess_share = 0.05;
   int global_particles = 30000;   ///< global localization: particles spread over the free space
   int tracking_particles = 2000;  ///< tracking from a given pose
   KldOptions kld;
