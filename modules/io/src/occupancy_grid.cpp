@@ -7,6 +7,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,14 +78,46 @@ double number(const std::string& path, const std::string& key, const std::string
   return v;
 }
 
+// MRPT sizes the grid from its header before it reads the cells: check that
+// header against the bytes there are, so a corrupt one cannot allocate
+// gigabytes. Layout: 0x80 | name length, the class name, a version byte,
+// (version >= 2) bits per cell, size_x, size_y (uint32), x_min, x_max,
+// y_min, y_max, resolution (float32), then the cells.
+void check_header(const std::string& path, const std::string& bytes) {
+  static const std::string name = "mrpt::maps::COccupancyGridMap2D";
+  if (bytes.size() < 1 + name.size() || static_cast<unsigned char>(bytes[0]) != (0x80 | name.size()) ||
+      bytes.compare(1, name.size(), name) != 0)
+    return;  // not this class: MRPT's own reader says what it is
+  std::size_t at = 1 + name.size();
+  auto need = [&](std::size_t n) {
+    if (bytes.size() < at + n) fail(path, "not an MRPT gridmap: the file ends inside its header");
+  };
+  need(1);
+  const int version = static_cast<unsigned char>(bytes[at++]);
+  int bits = 16;
+  if (version >= 2) {
+    need(1);
+    bits = static_cast<unsigned char>(bytes[at++]);
+  }
+  if (bits != 8 && bits != 16) fail(path, "not an MRPT gridmap: " + std::to_string(bits) + " bits per cell");
+  need(8 + 20);
+  float f[5];
+  std::memcpy(f, bytes.data() + at + 8, sizeof f);
+  const double res = f[4], cells_x = (static_cast<double>(f[1]) - f[0]) / res, cells_y = (static_cast<double>(f[3]) - f[2]) / res;
+  if (!(res >= 1e-3 && res <= 10) || !(cells_x >= 0) || !(cells_y >= 0) || !std::isfinite(cells_x * cells_y))
+    fail(path, "not an MRPT gridmap: implausible bounds or resolution in its header");
+  const double cells = std::ceil(cells_x) * std::ceil(cells_y);
+  if (cells > kMaxCells) fail(path, "the map has more than 400 million cells");
+  if (cells * bits / 8 > static_cast<double>(bytes.size()))
+    fail(path, "not an MRPT gridmap: its header announces more cells than the file holds (truncated?)");
+}
+
 }  // namespace
 
 OccupancyGrid read_gridmap(const std::string& path) {
   check_file(path);
   const std::string bytes = read_all(path);
-  // MRPT sizes the grid from the header before reading the cells: check the
-  // size the content allows first, so a corrupt header cannot allocate
-  // gigabytes (the cells are 2-byte log-odds).
+  check_header(path, bytes);
   mrpt::maps::COccupancyGridMap2D grid;
   try {
     mrpt::io::CMemoryStream mem;

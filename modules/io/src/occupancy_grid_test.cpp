@@ -8,6 +8,7 @@
 #include <mrpt/serialization/CArchive.h>
 #include <zlib.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -122,6 +123,18 @@ TEST(OccupancyGrid, BadFilesNameTheFileAndTheProblem) {
   }
   EXPECT_NE(error_of(dir + "/cut.gridmap").find("cut.gridmap: not an MRPT gridmap"), std::string::npos)
       << error_of(dir + "/cut.gridmap");
+  // A header that asks for a huge grid is refused before anything is allocated.
+  {
+    std::ifstream in(dir + "/whole.gridmap", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    const std::size_t floats = 1 + 31 + 1 + 1 + 8;  // name, version, bits, sizes
+    const float huge = 1e5f;
+    std::memcpy(&bytes[floats + 4], &huge, 4);  // x_max
+    std::memcpy(&bytes[floats + 12], &huge, 4);  // y_max
+    std::ofstream(dir + "/huge.gridmap", std::ios::binary) << bytes;
+  }
+  EXPECT_NE(error_of(dir + "/huge.gridmap").find("more than 400 million cells"), std::string::npos)
+      << error_of(dir + "/huge.gridmap");
   // A cut gzip stream.
   save(dir + "/whole.gz.gridmap", sample_map(), true);
   {
