@@ -17,6 +17,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/tum.hpp"
+#include "slam/odometry/scan_odometry.hpp"
 #include "slam/rbpf/map_update.hpp"
 #include "texture_stage.hpp"
 

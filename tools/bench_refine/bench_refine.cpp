@@ -10,6 +10,8 @@
 //   --odom interp   odometry interpolated from the ODOM lines at each scan
 //                   stamp (default; fits the scans better where the FLASER
 //                   pose lags);  flaser: the pose stored with each scan.
+//                   Reversing repaired as slam_app's [carmen] repair_reversing;
+//                   the odometry also predicts and pulls the matches, as in slam_app.
 //   --set           overrides a RefineOptions field (names as in refine.hpp).
 #include <cstdlib>
 #include <functional>
@@ -22,7 +24,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/odometry/wheel_odometry.hpp"
+#include "slam/odometry/scan_odometry.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace {
@@ -42,6 +44,9 @@ std::map<std::string, std::function<void(RefineOptions&, double)>> option_table(
   SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
   SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
   SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);
+  SLAM_OPT(local_translation_weight); SLAM_OPT(local_rotation_weight); SLAM_OPT(odometry_agreement_xy);
+  SLAM_OPT(odometry_agreement_phi); SLAM_OPT(irregular_stamp_fraction); SLAM_OPT(local_prior_linear_sigma_odometry);
+  SLAM_OPT(rejection_rounds);
 #undef SLAM_OPT
   return t;
 }
@@ -81,7 +86,7 @@ void write_map(const std::string& path, const std::vector<mrpt::poses::CPose2D>&
 
 int main(int argc, char** argv) {
   slam::io::CarmenOptions carmen;
-  std::string out, init_out, map_out, odom = "interp";
+  std::string out, init_out, init_in, map_out, odom = "interp";
   RefineOptions ro;
   const auto table = option_table();
   for (int i = 1; i < argc; ++i) {
@@ -96,6 +101,7 @@ int main(int argc, char** argv) {
     if (a == "--log") carmen.path = next();
     else if (a == "--out") out = next();
     else if (a == "--init-out") init_out = next();
+    else if (a == "--init") init_in = next();
     else if (a == "--map-out") map_out = next();
     else if (a == "--laser-x") carmen.laser_x = std::atof(next().c_str());
     else if (a == "--odom") odom = next();
@@ -119,20 +125,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto log = slam::io::load_carmen(carmen);
-    const auto traj = slam::odometry::from_odometry_observations(log);
+    auto log = slam::io::load_carmen(carmen);
+    // The same odometry as slam_app with config/carmen.ini ([carmen] odometry, repair_reversing).
+    const auto odometry = slam::odometry::odometry_at_scans(log, odom == "interp", true);
+    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
     std::vector<mrpt::poses::CPose2D> poses;
-    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans;
+    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
     std::vector<double> stamps;
-    for (std::size_t i = 0; i < log.scans.size(); ++i) {
-      const double t = slam::io::to_seconds(log.scans[i]->timestamp);
-      stamps.push_back(t);
-      scans.push_back(log.scans[i]);
-      poses.push_back(odom == "interp" && !traj.empty() ? slam::odometry::interpolate(traj, t) : log.scan_odometry.at(i));
+    for (const auto& p : odometry) stamps.push_back(p.t), poses.push_back(p.pose);
+    std::vector<mrpt::poses::CPose2D> initial = poses;
+    if (!init_in.empty()) {
+      const auto rows = slam::io::read_tum(init_in);
+      if (rows.size() != poses.size()) slam::io::fail(init_in, "needs one pose per scan");
+      for (std::size_t i = 0; i < rows.size(); ++i) initial[i] = mrpt::poses::CPose2D(rows[i].pose);
     }
-    if (!init_out.empty()) write(init_out, stamps, poses);
+    if (!init_out.empty()) write(init_out, stamps, initial);
     slam::pose_graph::RefineStats st;
-    const auto refined = slam::pose_graph::refine_trajectory(poses, scans, ro, &st);
+    const auto refined = slam::pose_graph::refine_trajectory(initial, scans, ro, &st, poses, stamps);
     write(out, stamps, refined);
     if (!map_out.empty()) write_map(map_out, refined, scans, 0.1);
     std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges
