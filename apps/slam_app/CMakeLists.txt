@@ -7,9 +7,11 @@ add_library(slam_app_lib STATIC
   texture_stage.cpp
   refine_stage.cpp
   slam_stage.cpp
+  localize_stage.cpp
+  initial_map.cpp
 )
 target_include_directories(slam_app_lib PUBLIC .)
-target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture slam::pose_graph slam::rbpf_slam mrpt::config Threads::Threads)
+target_link_libraries(slam_app_lib PUBLIC slam::io slam::odometry slam::texture slam::pose_graph slam::rbpf_slam slam::localization mrpt::config Threads::Threads)
 slam_warnings(slam_app_lib)
 
 add_executable(slam_app main.cpp)

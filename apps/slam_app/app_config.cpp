@@ -5,9 +5,10 @@ namespace slam::app {
 OptionTable AppConfig::table() {
   OptionTable t;
   t.describe_section("input", "What to read.");
-  t.add_choice("input", "format", &input.format, {"ece276a", "carmen", "rawlog", "rosbag"},
+  t.add_choice("input", "format", &input.format, {"ece276a", "carmen", "rawlog", "rosbag", "auto"},
                "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz), an MRPT .rawlog, or a ROS "
-               "bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3).");
+               "bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3); auto: told by the path (and an "
+               "ECE276A folder's only Encoders<N>.npz sets the data set).");
   t.add_path("input", "path", &input.path,
              "ECE276A: folder with Encoders<N>.npz etc.; otherwise the log file. Relative to the ini file "
              "(relative to the working directory when given with --set).",
@@ -53,6 +54,7 @@ OptionTable AppConfig::table() {
   bind_texture_options(t, texture);
   bind_slam_options(t, slam);
   bind_refine_options(t, refine);
+  bind_localize_options(t, localize);
   return t;
 }
 

@@ -4,6 +4,7 @@
 #include "option_table.hpp"
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
+#include "localize_stage.hpp"
 #include "slam_stage.hpp"
 #include "refine_stage.hpp"
 #include "rosbag_input.hpp"
@@ -12,7 +13,7 @@
 namespace slam::app {
 
 struct InputOptions {
-  std::string format = "ece276a";  ///< ece276a | carmen | rawlog | rosbag
+  std::string format = "ece276a";  ///< ece276a | carmen | rawlog | rosbag | auto (by the path)
   std::string path;                ///< data folder (ece276a) or log file
   int dataset = 20;                ///< ECE276A set number <N>
   bool use_lidar = true;
@@ -46,6 +47,7 @@ struct AppConfig {
   TextureStageOptions texture;
   SlamStageOptions slam;
   RefineStageOptions refine;
+  LocalizeStageOptions localize;
   bool quiet = false;
 
   /// Every ini key, bound to the fields above with its help text.

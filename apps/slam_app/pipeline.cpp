@@ -5,12 +5,16 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
+#include "initial_map.hpp"
 #include "json.hpp"
+#include "localize_stage.hpp"
 #include "trajectory_output.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/carmen.hpp"
 #include "slam/io/ece276a.hpp"
+#include "slam/io/format_detect.hpp"
 #include "slam/io/rawlog.hpp"
 #include "slam/io/rosbag.hpp"
 #include "slam/odometry/imu_heading.hpp"
@@ -133,7 +137,17 @@ void clip(io::SensorLog& log, double max_seconds) {
 }  // namespace
 
 void Pipeline::run() {
-  const auto& c = config_;
+  AppConfig c = config_;
+  if (c.input.format == "auto") {
+    c.input.format = io::detect_format(c.input.path);
+    if (c.input.format == "ece276a") c.input.dataset = io::detect_ece276a_dataset(c.input.path, c.input.dataset);
+  }
+  const bool localize = !c.localize.map.empty();
+  if (localize && !c.slam.initial_map.empty())
+    throw std::runtime_error("[localize] map and [slam] initial_map exclude each other: localize on a map, or continue it");
+  if ((localize || !c.slam.initial_map.empty()) && !c.input.use_lidar)
+    throw std::runtime_error(std::string(localize ? "[localize] map" : "[slam] initial_map") +
+                             " needs the lidar ([input] use_lidar = true)");
   const auto t_start = Clock::now();
   Json stages;
   stages.begin_object();
@@ -174,10 +188,37 @@ void Pipeline::run() {
   if (!c.quiet)
     for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
   std::vector<odometry::TimedPose> estimate = dead_reckoning;  // replaced by the SLAM stage when it runs
+  auto warn = [&](const std::vector<std::string>& ws) {
+    for (const auto& w : ws) {
+      if (!c.quiet) std::cerr << "warning: " << w << "\n";
+      log.warnings.push_back(w);
+    }
+  };
+  LocalizeStageResult localized;
+  if (localize) {
+    if (log.scans.empty()) io::fail(log.source, "no laser scans to localize");
+    localized = run_localize_stage(c.localize, c.motion_noise, c.slam.filter.map.resolution, log, dead_reckoning,
+                                   c.output.dir, c.quiet);
+    estimate = localized.trajectory;
+    stages.field("localize_s", localized.seconds);
+    warn(localized.warnings);
+  }
   SlamStageResult slam;
-  const bool run_slam = c.slam.enabled && c.input.use_lidar && !log.scans.empty();
+  const bool run_slam = !localize && c.slam.enabled && c.input.use_lidar && !log.scans.empty();
+  std::optional<InitialMap> initial;
+  if (run_slam && !c.slam.initial_map.empty()) {
+    std::vector<std::string> ws;
+    initial = load_initial_map(c.slam.initial_map, c.slam.initial_pose, c.slam.filter.map, c.localize,
+                               c.motion_noise, log, dead_reckoning, ws);
+    warn(ws);
+    stages.field("initial_map_s", initial->seconds);
+    if (!c.quiet)
+      std::cerr << "continuing " << c.slam.initial_map << " from " << initial->pose << " (" << initial->found_by
+                << ")\n";
+  }
   if (run_slam) {
-    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
+    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet,
+                          initial ? &*initial : nullptr);
     estimate = slam.trajectory;
     stages.field("slam_s", slam.seconds);
   }
@@ -194,7 +235,8 @@ void Pipeline::run() {
     std::vector<mrpt::poses::CPose2D> poses;
     for (const auto& p : estimate) poses.push_back(p.pose);
     const auto& f = c.slam.filter;
-    const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
+    const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle,
+                                               initial ? &initial->map : nullptr);
     slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
     stages.field("refined_map_s", seconds_since(t_map));
   }
@@ -221,7 +263,9 @@ void Pipeline::run() {
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.
   TextureStageResult texture;
   if (c.input.use_camera) {
-    texture = run_texture_stage(c.texture, log, estimate, run_slam ? &slam.map_geo : nullptr, c.output.dir, c.quiet);
+    texture = run_texture_stage(c.texture, log, estimate,
+                                run_slam ? &slam.map_geo : (localize ? &localized.map_geo : nullptr), c.output.dir,
+                                c.quiet);
     stages.field("texture_s", texture.seconds);
   }
   stages.end_object();
@@ -250,6 +294,7 @@ void Pipeline::run() {
   j.raw("stages", stages.str());
   if (c.input.use_camera) j.raw("texture", texture.summary_json);
   if (run_slam) j.raw("slam", slam.summary_json);
+  if (localize) j.raw("localization", localized.summary_json);
   if (run_refine) j.raw("refine", refined.summary_json);
   j.field("total_s", seconds_since(t_start));
   j.field("peak_rss_mib", peak_rss_mib());

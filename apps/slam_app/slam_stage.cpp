@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "initial_map.hpp"
 #include "json.hpp"
 #include "trajectory_output.hpp"
 #include "pipeline.hpp"
@@ -131,6 +132,11 @@ void bind_slam_options(OptionTable& t, SlamStageOptions& o) {
   t.add_choice("slam", "online_estimate", &f.online_estimate, {"best", "mean"},
                "trajectory_online.tum: best particle or weighted mean at each stamp.");
   t.add("slam", "snapshot_every", &o.snapshot_every, "Write snapshots/snapshot_<scan>.png every N scans; 0 = off.");
+  t.add_path("slam", "initial_map", &o.initial_map,
+             "Continue this saved map (.gridmap, or a map_server .yaml) with the log, in its frame. Empty: a new map.");
+  t.add("slam", "initial_pose", &o.initial_pose,
+        "With initial_map: the log's start X,Y,YAW (m, m, rad) in the map's frame. Empty: found by global "
+        "localization ([localize] settings).");
   t.add("slam", "resolution", &f.map.resolution, "Map cell size (m).");
   t.add("slam", "hit_logodds", &f.map.hit_logodds, "Log-odds added to a cell holding a beam end point.");
   t.add("slam", "miss_logodds", &f.map.miss_logodds, "Log-odds added to cells a beam passes through.");
@@ -157,12 +163,13 @@ void bind_slam_options(OptionTable& t, SlamStageOptions& o) {
 
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
-                               const std::string& dir_in, bool quiet) {
+                               const std::string& dir_in, bool quiet, const InitialMap* initial) {
   const auto t_start = Clock::now();
   SlamStageResult result;
   rbpf::RbpfOptions fo = o.filter;
   fo.seed = static_cast<unsigned long long>(o.seed);
   rbpf::RbpfSlam slam(fo, noise);
+  if (initial) slam.start_from(initial->map, initial->pose);
   const std::string dir = dir_in + "/";
   fs::create_directories(dir);
 
@@ -221,6 +228,13 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   j.field("origin_x", g.origin_x).field("origin_y", g.origin_y).field("tiles", double(map.allocated_tiles()));
   j.field("all_particles_mib", double(slam.map_memory_bytes()) / (1024.0 * 1024.0));
   j.end_object();
+  if (initial) {
+    j.key("initial_map").begin_object();
+    j.field("path", o.initial_map).field("found_by", initial->found_by).field("seconds", initial->seconds);
+    j.key("start_pose").begin_array().value(initial->pose.x()).value(initial->pose.y()).value(initial->pose.phi());
+    j.end_array();
+    j.end_object();
+  }
   result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   j.field("seconds", result.seconds);
   j.end_object();

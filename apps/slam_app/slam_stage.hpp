@@ -19,6 +19,8 @@ struct SlamStageOptions {
   bool enabled = true;       ///< false: the estimate stays dead reckoning
   int seed = 1;              ///< copied into filter.seed (the option table binds ints)
   int snapshot_every = 0;    ///< write snapshots/snapshot_<scan>.png every this many scans; 0 = off
+  std::string initial_map;   ///< a saved map (.gridmap / map_server .yaml) to continue; empty = a new map
+  std::string initial_pose;  ///< "X,Y,YAW": where the log starts in initial_map; empty = global localization
   rbpf::RbpfOptions filter;  ///< every filter knob, with its defaults
   /// Called after each scan the filter processed, with the scans done so far
   /// (not an ini key: a hook for callers and tests).
@@ -46,8 +48,12 @@ io::GeoRef write_map_outputs(const std::string& dir, const rbpf::GridMap& map,
                              const std::vector<odometry::TimedPose>& dead_reckoning,
                              const std::vector<odometry::TimedPose>& estimate);
 
+struct InitialMap;
+
+/// With `initial` (a saved map and the first scan's pose in it), the filter
+/// continues that map in its frame.
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
-                               const std::string& dir, bool quiet);
+                               const std::string& dir, bool quiet, const InitialMap* initial = nullptr);
 
 }  // namespace slam::app

@@ -48,6 +48,8 @@ void check(const LocalizerOptions& o) {
   if (!(c.cluster_xy > 0) || !(c.cluster_theta > 0)) bad("cluster_xy and cluster_theta must be > 0");
   if (!(c.min_weight > 0.5 && c.min_weight <= 1)) bad("converged_weight must lie in (0.5, 1]");
   if (c.updates < 1) bad("converged_updates must be >= 1");
+  if (c.rival_particles < 1 || c.max_rivals < 0) bad("rival_particles must be >= 1, max_rivals >= 0");
+  if (!(c.rival_min_share > 0 && c.rival_min_share < c.ambiguous_weight)) bad("need 0 < rival_min_share < ambiguous_weight");
 }
 
 Localizer::Localizer(const LocalizerOptions& options, const odometry::MotionNoise& noise, const FreeSpace& free_space)
@@ -55,27 +57,30 @@ Localizer::Localizer(const LocalizerOptions& options, const odometry::MotionNois
   check(options_);
 }
 
-void Localizer::start_global() {
-  poses_.resize(static_cast<std::size_t>(options_.global_particles));
-  for (auto& p : poses_) p = free_space_.sample(rng_);
-  log_weights_.assign(poses_.size(), 0.0);
-  rivals_.clear();
+void Localizer::start(std::vector<mrpt::poses::CPose2D> poses) {
+  components_.assign(1, Component{});
+  components_.reserve(static_cast<std::size_t>(options_.convergence.max_rivals) + 1);
+  components_[0].log_weights.assign(poses.size(), 0.0);
+  components_[0].poses = std::move(poses);
   started_ = true;
   updated_ = false;
+}
+
+void Localizer::start_global() {
+  std::vector<mrpt::poses::CPose2D> poses(static_cast<std::size_t>(options_.global_particles));
+  for (auto& p : poses) p = free_space_.sample(rng_);
+  start(std::move(poses));
 }
 
 void Localizer::start_at(const mrpt::poses::CPose2D& pose, double sigma_xy, double sigma_theta) {
   if (!(sigma_xy >= 0) || !(sigma_theta >= 0)) throw std::invalid_argument("[localize] initial spreads must be >= 0");
   std::normal_distribution<double> n01(0.0, 1.0);
-  poses_.resize(static_cast<std::size_t>(options_.tracking_particles));
-  for (auto& p : poses_) {
+  std::vector<mrpt::poses::CPose2D> poses(static_cast<std::size_t>(options_.tracking_particles));
+  for (auto& p : poses) {
     const double dx = sigma_xy * n01(rng_), dy = sigma_xy * n01(rng_), dt = sigma_theta * n01(rng_);
     p = mrpt::poses::CPose2D(pose.x() + dx, pose.y() + dy, pose.phi() + dt);
   }
-  log_weights_.assign(poses_.size(), 0.0);
-  rivals_.clear();
-  started_ = true;
-  updated_ = false;
+  start(std::move(poses));
 }
 
 bool Localizer::due(const mrpt::poses::CPose2D& odometry) const {
@@ -92,74 +97,175 @@ void Localizer::follow(double t, const mrpt::poses::CPose2D& odometry) {
   estimate_.pose = estimate_at_update_ + (odometry - odometry_at_update_);
 }
 
-std::vector<double> Localizer::weights() const { return normalised(log_weights_); }
+std::vector<mrpt::poses::CPose2D> Localizer::particles() const {
+  std::vector<mrpt::poses::CPose2D> out;
+  for (const auto& c : components_) out.insert(out.end(), c.poses.begin(), c.poses.end());
+  return out;
+}
+
+std::vector<double> Localizer::weights() const {
+  std::vector<double> out;
+  for (const auto& c : components_)
+    for (double w : normalised(c.log_weights)) out.push_back(c.share * w);
+  return out;
+}
+
+std::size_t Localizer::particle_count() const {
+  std::size_t n = 0;
+  for (const auto& c : components_) n += c.poses.size();
+  return n;
+}
 
 void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const ScanModel& scan) {
   if (!started_) throw std::logic_error("Localizer::update before start_global / start_at");
   const mrpt::poses::CPose2D motion = odometry - odometry_at_update_;
   if (updated_) {
     distance_ += odometry.distanceTo(odometry_last_);
-    for (auto& p : poses_) p = p + noise_.sample(motion, rng_);
+    // A new rival starts from whatever particles the cloud had at its place,
+    // often off it: while it settles, a floor on its motion noise lets it
+    // find the place. After that it moves as the cloud does, so their
+    // evidence compares.
+    odometry::MotionNoise roam = noise_;
+    roam.xy_min = std::max(roam.xy_min, 0.03);
+    roam.theta_min = std::max(roam.theta_min, 0.015);
+    for (std::size_t k = 0; k < components_.size(); ++k) {
+      const bool settling = k > 0 && components_[k].age < options_.convergence.updates;
+      for (auto& p : components_[k].poses) p = p + (settling ? roam : noise_).sample(motion, rng_);
+    }
   }
   odometry_last_ = odometry_at_update_ = odometry;
 
-  std::vector<Score> scores;
-  scan.score(poses_, scores);
-  const std::vector<double> prior = normalised(log_weights_);
-  std::vector<double> quality(poses_.size());
-  double w_avg = 0;
-  for (std::size_t i = 0; i < poses_.size(); ++i) {
-    quality[i] = scores[i].quality;
-    w_avg += prior[i] * quality[i];
+  // Scores, and one temperature for every component, so their evidence compares.
+  const std::size_t nc = components_.size();
+  std::vector<std::vector<Score>> scores(nc);
+  double temperature = 1, w_avg = 0;
+  for (std::size_t k = 0; k < nc; ++k) {
+    auto& c = components_[k];
+    scan.score(c.poses, scores[k]);
+    temperature = std::max(temperature, tempering(c.log_weights, scores[k]));
+    const auto prior = normalised(c.log_weights);
+    for (std::size_t i = 0; i < c.poses.size(); ++i) w_avg += c.share * prior[i] * scores[k][i].quality;
   }
-  const double temperature = tempering(log_weights_, scores);
-  for (std::size_t i = 0; i < poses_.size(); ++i) log_weights_[i] += scores[i].log_likelihood / temperature;
-  // Keep the log-weights bounded.
-  const double top = *std::max_element(log_weights_.begin(), log_weights_.end());
-  if (std::isfinite(top))
-    for (double& l : log_weights_) l -= top;
-  const std::vector<double> w = normalised(log_weights_);
-  double s2 = 0;
-  for (double x : w) s2 += x * x;
+  // Each component's evidence updates its share (in logs: sum_i w_i l_i^(1/T)).
+  std::vector<double> log_share(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    auto& c = components_[k];
+    const auto prior = normalised(c.log_weights);
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < c.poses.size(); ++i) {
+      c.log_weights[i] = std::log(std::max(prior[i], 1e-300)) + scores[k][i].log_likelihood / temperature;
+      top = std::max(top, c.log_weights[i]);
+    }
+    double sum = 0;
+    for (double l : c.log_weights) sum += std::exp(l - top);
+    log_share[k] = std::log(std::max(c.share, 1e-300)) + top + std::log(sum);
+    for (double& l : c.log_weights) l -= top;  // bounded
+  }
+  // A new rival starts from the cloud's particles near its place, often off
+  // it: its share stands still for its first few updates while they settle.
+  double settling = 0;
+  for (std::size_t k = 0; k < nc; ++k)
+    if (k > 0 && components_[k].age++ < options_.convergence.updates) {
+      settling += components_[k].share;
+      log_share[k] = -std::numeric_limits<double>::infinity();
+    }
+  const auto shares = normalised(log_share);
+  for (std::size_t k = 0; k < nc; ++k)
+    if (std::isfinite(log_share[k])) components_[k].share = shares[k] * (1 - settling);
 
   UpdateRecord rec;
   rec.t = t;
   rec.distance = distance_;
-  rec.particles = poses_.size();
-  rec.resampled_to = poses_.size();
-  rec.ess = s2 > 0 ? 1.0 / s2 : 0.0;
+  rec.particles = particle_count();
   rec.quality = w_avg;
   rec.temperature = temperature;
 
-  // The estimate: the heaviest cluster.
+  // Each rival's place.
   const auto& co = options_.convergence;
-  std::vector<std::size_t> labels;
-  const auto clusters = find_clusters(poses_, w, &quality, co.cluster_xy, co.cluster_theta, &labels);
-  Estimate e;
-  const Cluster& main = clusters.front();
-  e.pose = main.mean;
-  e.xy_std = main.xy_std;
-  e.theta_std = main.theta_std;
-  e.weight = main.weight;
-  e.quality = main.quality;
-  e.best_quality = main.best_quality;
-  e.clusters = clusters.size();
-  if (clusters.size() > 1) {
-    e.second = clusters[1].mean;
-    e.second_weight = clusters[1].weight;
-    e.ambiguous = clusters[1].weight >= co.ambiguous_weight;
+  for (std::size_t k = 1; k < nc; ++k) {
+    auto& r = components_[k];
+    std::vector<double> q(r.poses.size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = scores[k][i].quality;
+    r.summary = find_clusters(r.poses, normalised(r.log_weights), &q, 1e9, 2 * M_PI).front();
   }
-  // Rivals: look-alike places the main cloud may drop by chance.
-  update_rivals(motion, updated_, scan, e);
-  if (!converged_) spawn_rivals(clusters, labels, w);
-  for (const auto& r : rivals_) {
-    if (r.age < co.updates) continue;  // a rival counts once it has held for a few updates
-    ++e.rivals;
-    if (r.fit > e.rival_fit) {
-      e.rival_fit = r.fit;
-      if (!e.ambiguous) e.second = r.mean;
+  // Rivals end when the scans leave them too little of the belief; a cloud
+  // that lost out to its rivals hands over to the best of them.
+  std::vector<std::size_t> alive;  // component -> its scores
+  for (std::size_t k = 0; k < nc; ++k) alive.push_back(k);
+  for (std::size_t k = components_.size(); k-- > 1;)
+    if (components_[k].share < co.rival_min_share) {
+      components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(k));
+      alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(k));
     }
-    e.ambiguous = true;
+  if (components_.size() > 1 && components_[0].share < co.rival_min_share) {
+    std::size_t best = 1;
+    for (std::size_t k = 2; k < components_.size(); ++k)
+      if (components_[k].share > components_[best].share) best = k;
+    components_[0] = std::move(components_[best]);
+    alive[0] = alive[best];
+    components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(best));
+    alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  auto renormalise = [&] {
+    double total = 0;
+    for (const auto& c : components_) total += c.share;
+    for (auto& c : components_) c.share /= total;
+  };
+  renormalise();
+
+  // The cloud's places.
+  auto& cloud = components_[0];
+  const std::vector<double> w = normalised(cloud.log_weights);
+  std::vector<double> quality(cloud.poses.size());
+  for (std::size_t i = 0; i < quality.size(); ++i) quality[i] = scores[alive[0]][i].quality;
+  std::vector<std::size_t> labels;
+  const auto clusters = find_clusters(cloud.poses, w, &quality, co.cluster_xy, co.cluster_theta, &labels);
+  double s2 = 0;
+  for (double x : w) s2 += x * x;
+  rec.ess = s2 > 0 ? 1.0 / s2 : 0.0;
+  // Rivals that reached a place the cloud holds too, or another rival's,
+  // are one place: the heavier keeps it and takes their share.
+  for (std::size_t k = components_.size(); k-- > 1;) {
+    auto& r = components_[k];
+    bool merged = false;
+    if (!clusters.empty() && cloud.share * clusters.front().weight >= co.ambiguous_weight &&
+        !distinct(r.summary.mean, clusters.front().mean)) {
+      cloud.share += r.share;
+      merged = true;
+    }
+    for (std::size_t j = 1; j < k && !merged; ++j)
+      if (!distinct(r.summary.mean, components_[j].summary.mean)) {
+        components_[j].share += r.share;
+        merged = true;
+      }
+    if (merged) components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(k));
+  }
+
+  // The estimate: the heaviest place, over the cloud's clusters and the rivals.
+  struct Place {
+    double weight;
+    const Cluster* cluster;
+  };
+  std::vector<Place> places;
+  for (const auto& cl : clusters) places.push_back({components_[0].share * cl.weight, &cl});
+  for (std::size_t k = 1; k < components_.size(); ++k) places.push_back({components_[k].share, &components_[k].summary});
+  std::stable_sort(places.begin(), places.end(), [](const Place& a, const Place& b) { return a.weight > b.weight; });
+  Estimate e;
+  const Cluster& top = *places.front().cluster;
+  e.pose = top.mean;
+  e.xy_std = top.xy_std;
+  e.theta_std = top.theta_std;
+  e.weight = places.front().weight;
+  e.quality = top.quality;
+  e.best_quality = top.best_quality;
+  e.clusters = places.size();
+  e.rivals = components_.size() - 1;
+  for (std::size_t k = 1; k < places.size(); ++k) {
+    if (!distinct(places[k].cluster->mean, top.mean)) continue;
+    e.second = places[k].cluster->mean;
+    e.second_weight = places[k].weight;
+    e.ambiguous = e.second_weight >= co.ambiguous_weight;
+    break;
   }
   judge(e, w_avg, t);
   e.converged = converged_;
@@ -169,13 +275,24 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   rec.w_slow = w_slow_;
   rec.w_fast = w_fast_;
 
-  // Augmented MCL: inject random particles when the short-term quality falls
-  // well below the long-term one.
+  // New rivals from the cloud's other places, while the search goes on.
+  if (!converged_) spawn_rivals(clusters, labels, w);
+
+  // Augmented MCL: inject random particles into the cloud when the
+  // short-term fit falls well below the long-term one.
   const auto& r = options_.recovery;
   double inject = 0;
   if (r.enabled && w_slow_ > 0) inject = std::clamp(1.0 - w_fast_ / (r.threshold * w_slow_), 0.0, r.max_share);
-  if (inject > 0 || rec.ess < options_.resample_threshold * static_cast<double>(poses_.size()))
-    resample(w, inject, rec);
+  {
+    const std::vector<double> wc = normalised(components_[0].log_weights);
+    double c2 = 0;
+    for (double x : wc) c2 += x * x;
+    if (inject > 0 || 1.0 / c2 < options_.resample_threshold * static_cast<double>(wc.size()))
+      resample_cloud(wc, inject, rec);
+  }
+  for (std::size_t k = 1; k < components_.size(); ++k)
+    resample_rival(components_[k], normalised(components_[k].log_weights));
+  rec.resampled_to = particle_count();
   rec.estimate = estimate_;
   history_.push_back(rec);
   updated_ = true;
@@ -207,89 +324,68 @@ bool Localizer::distinct(const mrpt::poses::CPose2D& a, const mrpt::poses::CPose
          std::abs(std::remainder(a.phi() - b.phi(), 2 * M_PI)) > 2 * c.cluster_theta;
 }
 
-void Localizer::update_rivals(const mrpt::poses::CPose2D& motion, bool moved, const ScanModel& scan,
-                              const Estimate& main) {
-  const auto& c = options_.convergence;
-  std::vector<Score> scores;
-  std::vector<double> quality;
-  // A rival starts from whatever particles the main cloud had there, often
-  // off its place: a floor on its motion noise lets it find the place.
-  odometry::MotionNoise roam = noise_;
-  roam.xy_min = std::max(roam.xy_min, 0.03);
-  roam.theta_min = std::max(roam.theta_min, 0.015);
-  for (auto& r : rivals_) {
-    if (moved)
-      for (auto& p : r.poses) p = p + roam.sample(motion, rng_);
-    scan.score(r.poses, scores);
-    const double temperature = tempering(r.log_weights, scores);
-    for (std::size_t i = 0; i < r.poses.size(); ++i) r.log_weights[i] += scores[i].log_likelihood / temperature;
-    const std::vector<double> w = normalised(r.log_weights);
-    quality.resize(scores.size());
-    for (std::size_t i = 0; i < scores.size(); ++i) quality[i] = scores[i].quality;
-    // One place: the whole set's mean and spread.
-    const auto all = find_clusters(r.poses, w, &quality, 1e9, 2 * M_PI);
-    r.mean = all.front().mean;
-    r.fit = all.front().best_quality;
-    r.xy_std = all.front().xy_std;
-    r.theta_std = all.front().theta_std;
-    ++r.age;
-    const bool good = r.fit >= c.min_quality && r.fit >= main.best_quality - c.rival_margin &&
-                      r.xy_std <= 2 * c.max_xy_std && r.theta_std <= 2 * c.max_theta_std;
-    r.bad = good || r.age <= c.updates ? 0 : r.bad + 1;  // a few updates' grace to settle
-    // Systematic resampling within the rival, at a fixed size.
-    double s2 = 0;
-    for (double x : w) s2 += x * x;
-    if (1.0 / s2 < 0.5 * static_cast<double>(r.poses.size())) {
-      std::uniform_real_distribution<double> u01(0.0, 1.0);
-      std::vector<mrpt::poses::CPose2D> next;
-      const double step = 1.0 / static_cast<double>(r.poses.size());
-      double u = u01(rng_) * step, acc = w[0];
-      std::size_t i = 0;
-      for (std::size_t j = 0; j < r.poses.size(); ++j, u += step) {
-        while (i + 1 < w.size() && acc < u) acc += w[++i];
-        next.push_back(r.poses[i]);
-      }
-      r.poses = std::move(next);
-      r.log_weights.assign(r.poses.size(), 0.0);
-    }
+void Localizer::resample_rival(Component& r, const std::vector<double>& w) {
+  double s2 = 0;
+  for (double x : w) s2 += x * x;
+  if (1.0 / s2 >= 0.5 * static_cast<double>(r.poses.size())) return;
+  // Systematic, at the rival's fixed size.
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<mrpt::poses::CPose2D> next;
+  next.reserve(r.poses.size());
+  const double step = 1.0 / static_cast<double>(r.poses.size());
+  double u = u01(rng_) * step, acc = w[0];
+  std::size_t i = 0;
+  for (std::size_t j = 0; j < r.poses.size(); ++j, u += step) {
+    while (i + 1 < w.size() && acc < u) acc += w[++i];
+    next.push_back(r.poses[i]);
   }
-  // Failed rivals, and rivals that became the main cloud, are dropped.
-  rivals_.erase(std::remove_if(rivals_.begin(), rivals_.end(),
-                               [&](const Rival& r) { return r.bad >= c.updates || !distinct(r.mean, main.pose); }),
-                rivals_.end());
+  r.poses = std::move(next);
+  r.log_weights.assign(r.poses.size(), 0.0);
 }
 
 void Localizer::spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
                              const std::vector<double>& w) {
   const auto& c = options_.convergence;
-  for (std::size_t k = 1; k < clusters.size(); ++k) {
-    if (static_cast<int>(rivals_.size()) >= c.max_rivals) return;
+  // Two or more places hold a real share: each becomes a component of the
+  // same size (the cloud's main one too, so none starts ahead by having had
+  // more particles), and the scans decide between them.
+  std::size_t heavy = 0;
+  for (const auto& cl : clusters) heavy += components_[0].share * cl.weight >= c.ambiguous_weight;
+  if (heavy < 2 && components_.size() == 1) return;
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    if (static_cast<int>(components_.size()) - 1 >= c.max_rivals) return;
     const Cluster& cl = clusters[k];
-    if (cl.weight < c.ambiguous_weight) break;  // heaviest first
-    if (!distinct(cl.mean, clusters.front().mean)) continue;
+    if (components_[0].share * cl.weight < c.ambiguous_weight) break;  // heaviest first
     bool known = false;
-    for (const auto& r : rivals_) known = known || !distinct(r.mean, cl.mean);
+    for (std::size_t j = 1; j < components_.size(); ++j) known = known || !distinct(components_[j].summary.mean, cl.mean);
     if (known) continue;
-    // The cluster's particles, resampled systematically to the rival's size.
+    // The cluster's particles leave the cloud, resampled to the rival's size.
     std::vector<std::size_t> members;
     double total = 0;
     for (std::size_t i = 0; i < labels.size(); ++i)
       if (labels[i] == k) members.push_back(i), total += w[i];
     if (members.empty() || !(total > 0)) continue;
-    Rival r;
-    const auto n = static_cast<std::size_t>(std::max(1, c.rival_particles));
+    Component r;
+    const auto n = static_cast<std::size_t>(c.rival_particles);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     const double step = total / static_cast<double>(n);
     double u = u01(rng_) * step, acc = w[members[0]];
     std::size_t m = 0;
+    // Spread over the place, so the rival covers its peak even when the
+    // cloud's particles there missed it.
+    const double sxy = std::max(cl.xy_std, 0.1), sth = std::max(cl.theta_std, 0.05);
     for (std::size_t j = 0; j < n; ++j, u += step) {
       while (m + 1 < members.size() && acc < u) acc += w[members[++m]];
-      r.poses.push_back(poses_[members[m]]);
+      const auto& p = components_[0].poses[members[m]];
+      r.poses.emplace_back(p.x() + sxy * n01(rng_), p.y() + sxy * n01(rng_), p.phi() + sth * n01(rng_));
     }
     r.log_weights.assign(n, 0.0);
-    r.mean = cl.mean;
-    r.fit = cl.best_quality;
-    rivals_.push_back(std::move(r));
+    r.summary = cl;
+    r.share = components_[0].share * total;
+    components_[0].share = std::max(0.0, components_[0].share - r.share);
+    for (const std::size_t i : members) components_[0].log_weights[i] = -std::numeric_limits<double>::infinity();
+    components_.push_back(std::move(r));
   }
 }
 
@@ -302,7 +398,7 @@ void Localizer::judge(const Estimate& e, double w_avg, double t) {
     w_fast_ += options_.recovery.alpha_fast * (w_avg - w_fast_);
   }
   const bool good = e.weight >= c.min_weight && e.xy_std <= c.max_xy_std && e.theta_std <= c.max_theta_std &&
-                    e.quality >= c.min_quality && e.rivals == 0;
+                    e.quality >= c.min_quality;
   // The event is dated at the first update of the streak that decided it.
   const std::size_t index = history_.size();  // this update's index
   auto event = [&](bool converged) {
@@ -328,7 +424,8 @@ void Localizer::judge(const Estimate& e, double w_avg, double t) {
   }
 }
 
-void Localizer::resample(const std::vector<double>& w, double inject, UpdateRecord& rec) {
+void Localizer::resample_cloud(const std::vector<double>& w, double inject, UpdateRecord& rec) {
+  auto& cloud = components_[0];
   const auto& k = options_.kld;
   // Fox's KLD-sampling decides the count: draw until the bins the draws fill
   // need no more particles. Random (injected) draws are kept; the draws
@@ -350,7 +447,7 @@ void Localizer::resample(const std::vector<double>& w, double inject, UpdateReco
     } else {
       const double u = u01(rng_) * acc;
       const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
-      p = poses_[std::min<std::size_t>(static_cast<std::size_t>(it - cumulative.begin()), poses_.size() - 1)];
+      p = cloud.poses[std::min<std::size_t>(static_cast<std::size_t>(it - cumulative.begin()), cloud.poses.size() - 1)];
     }
     ++n;
     if (bins.add(p.x(), p.y(), p.phi()))
@@ -366,13 +463,13 @@ void Localizer::resample(const std::vector<double>& w, double inject, UpdateReco
     std::size_t i = 0;
     for (std::size_t j = 0; j < m; ++j, u += step) {
       while (i + 1 < w.size() && cumulative[i] < u) ++i;
-      next.push_back(poses_[i]);
+      next.push_back(cloud.poses[i]);
     }
   }
   next.insert(next.end(), random.begin(), random.end());
-  poses_ = std::move(next);
-  log_weights_.assign(poses_.size(), 0.0);
-  rec.resampled_to = poses_.size();
+  cloud.poses = std::move(next);
+  cloud.log_weights.assign(cloud.poses.size(), 0.0);
+  rec.resampled_to = cloud.poses.size();
   rec.injected = random.size();
 }
 

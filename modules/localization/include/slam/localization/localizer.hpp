@@ -20,12 +20,11 @@ struct Estimate {
   double quality = 0;       ///< how well the scan fits the map at the main cluster (0..1), weighted mean
   double best_quality = 0;  ///< ... at its best particle
   std::size_t clusters = 0;
-  mrpt::poses::CPose2D second;  ///< the next heaviest cluster's mean (if clusters > 1), else the best rival's
-  double second_weight = 0;
-  std::size_t rivals = 0;   ///< look-alike places followed on their own that still fit (see ConvergenceOptions)
-  double rival_fit = 0;     ///< the best rival's fit (at its best particle)
+  mrpt::poses::CPose2D second;  ///< the next heaviest place (cluster or rival), if any
+  double second_weight = 0;     ///< its share of the weight
+  std::size_t rivals = 0;       ///< places followed on their own besides the main cloud
   bool converged = false;
-  /// A second cluster holds at least ConvergenceOptions::ambiguous_weight, or a rival still fits.
+  /// The next heaviest place holds at least ConvergenceOptions::ambiguous_weight.
   bool ambiguous = false;
 };
 
@@ -76,25 +75,31 @@ class Localizer {
 
   const Estimate& estimate() const { return estimate_; }
   bool converged() const { return converged_; }
-  /// The particle poses as of the last update, and their normalised weights.
-  const std::vector<mrpt::poses::CPose2D>& particles() const { return poses_; }
+  /// Every particle as of the last update (the cloud's, then the rivals'),
+  /// and their weights in the whole belief (summing to one).
+  std::vector<mrpt::poses::CPose2D> particles() const;
   std::vector<double> weights() const;
+  std::size_t particle_count() const;
   const std::vector<UpdateRecord>& history() const { return history_; }
   const std::vector<ConvergenceEvent>& events() const { return events_; }
   double distance() const { return distance_; }
   const LocalizerOptions& options() const { return options_; }
 
  private:
-  // A look-alike place followed by its own small particle set.
-  struct Rival {
+  // One place the robot may be: its particles, their weights within it, and
+  // its share of the belief. components_[0] is the cloud: it starts the
+  // search, takes the injected particles and adapts its size (KLD); the
+  // others are rivals split off it.
+  struct Component {
     std::vector<mrpt::poses::CPose2D> poses;
     std::vector<double> log_weights;
-    mrpt::poses::CPose2D mean;
-    double fit = 0, xy_std = 0, theta_std = 0;
-    int age = 0, bad = 0;
+    double share = 1;
+    int age = 0;      // updates since it split off the cloud
+    Cluster summary;  // the rival's single place (rivals only)
   };
-  void resample(const std::vector<double>& weights, double inject_share, UpdateRecord& record);
-  void update_rivals(const mrpt::poses::CPose2D& motion, bool moved, const ScanModel& scan, const Estimate& main);
+  void start(std::vector<mrpt::poses::CPose2D> poses);
+  void resample_cloud(const std::vector<double>& weights, double inject_share, UpdateRecord& record);
+  void resample_rival(Component& r, const std::vector<double>& weights);
   void spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
                     const std::vector<double>& weights);
   bool distinct(const mrpt::poses::CPose2D& a, const mrpt::poses::CPose2D& b) const;
@@ -107,8 +112,7 @@ class Localizer {
   odometry::MotionNoise noise_;
   const FreeSpace& free_space_;
   std::mt19937_64 rng_;
-  std::vector<mrpt::poses::CPose2D> poses_;
-  std::vector<double> log_weights_;
+  std::vector<Component> components_;
   bool started_ = false, updated_ = false;
   mrpt::poses::CPose2D odometry_last_, odometry_at_update_, estimate_at_update_;
   double distance_ = 0;
@@ -116,7 +120,6 @@ class Localizer {
   double w_slow_ = 0, w_fast_ = 0;
   bool converged_ = false;
   int good_run_ = 0, bad_run_ = 0;
-  std::vector<Rival> rivals_;
   std::vector<UpdateRecord> history_;
   std::vector<ConvergenceEvent> events_;
 };

@@ -40,14 +40,14 @@ struct ConvergenceOptions {
   int updates = 3;               ///< ...for this many updates in a row
   /// A second cluster with at least this share of the weight makes the cloud ambiguous.
   double ambiguous_weight = 0.1;
-  /// Such a cluster is also followed on its own (a rival, rival_particles
-  /// strong) for as long as it explains the scans nearly as well as the main
-  /// one (within rival_margin of its fit): a cloud converges only once every
-  /// rival has failed, so a symmetric building stays ambiguous even after
-  /// the main cloud has lost one of the look-alike places by chance.
+  /// Such a cluster also becomes a component of its own (a rival, with
+  /// rival_particles), resampled within itself and weighted by its evidence
+  /// (a mixture particle filter, Vermaak et al. 2003): chance cannot make
+  /// the filter drop one of two places that fit alike, only the scans can.
+  /// A component whose share of the belief falls below rival_min_share ends.
   int rival_particles = 300;
   int max_rivals = 4;
-  double rival_margin = 0.05;
+  double rival_min_share = 1e-3;
 };
 
 /// Monte-Carlo localization on a known map.

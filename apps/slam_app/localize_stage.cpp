@@ -1,0 +1,488 @@
+#include "localize_stage.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <sstream>
+
+#include "json.hpp"
+#include "pipeline.hpp"
+#include "progress.hpp"
+#include "trajectory_output.hpp"
+#include "slam/io/error.hpp"
+#include "slam/io/images.hpp"
+#include "slam/io/occupancy_grid.hpp"
+#include "slam/io/tum.hpp"
+#include "slam/localization/localizer.hpp"
+
+namespace slam::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using localization::FieldMap;
+using localization::Localizer;
+using mrpt::poses::CPose2D;
+
+std::string fixed(double v, int digits = 2) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+std::string pose_text(const CPose2D& p) {
+  return "(" + fixed(p.x()) + ", " + fixed(p.y()) + ", " + fixed(p.phi() * 180 / M_PI, 0) + " deg)";
+}
+
+// How the filter starts.
+struct Start {
+  bool global = true;
+  CPose2D pose;
+  double sigma_xy = 0, sigma_theta = 0;
+};
+
+// One run of the filter over the scans in `order` (forwards or backwards).
+struct Pass {
+  std::vector<std::size_t> scans;   // visited, in order
+  std::vector<CPose2D> pose;        // the estimate after each visited scan
+  std::vector<char> converged;      // the filter's state after it
+  std::vector<std::size_t> update_scan;  // the scan of each update
+  std::vector<localization::UpdateRecord> history;
+  std::vector<localization::ConvergenceEvent> events;
+  std::size_t final_particles = 0;
+  localization::Estimate last;
+};
+
+// `after` is called after every scan; returning false stops the pass.
+Pass run_pass(const FieldMap& map, const localization::LocalizerOptions& o, const odometry::MotionNoise& noise,
+              const io::SensorLog& log, const std::vector<odometry::TimedPose>& odo,
+              const std::vector<std::size_t>& order, const Start& start,
+              const std::function<bool(const Localizer&, std::size_t)>& after) {
+  Localizer loc(o, noise, map);
+  if (start.global) loc.start_global();
+  else loc.start_at(start.pose, start.sigma_xy, start.sigma_theta);
+  Pass pass;
+  pass.scans.reserve(order.size());
+  for (const std::size_t i : order) {
+    const auto& od = odo[i];
+    if (loc.due(od.pose)) {
+      const auto model = map.scan_model(map.points(*log.scans[i]));
+      loc.update(od.t, od.pose, *model);
+      pass.update_scan.push_back(i);
+    } else {
+      loc.follow(od.t, od.pose);
+    }
+    pass.scans.push_back(i);
+    pass.pose.push_back(loc.estimate().pose);
+    pass.converged.push_back(loc.converged());
+    if (after && !after(loc, i)) break;
+  }
+  pass.history = loc.history();
+  pass.events = loc.events();
+  pass.final_particles = loc.particles().size();
+  pass.last = loc.estimate();
+  return pass;
+}
+
+// An update the convergence test passes (whether or not the state changed).
+bool good_update(const localization::UpdateRecord& r, const localization::ConvergenceOptions& c) {
+  const auto& e = r.estimate;
+  return e.weight >= c.min_weight && e.xy_std <= c.max_xy_std && e.theta_std <= c.max_theta_std &&
+         e.quality >= c.min_quality;
+}
+
+// Tracks backwards from scan `from` (where the forward pass converged) down
+// to scan `to`, and returns the poses it vouches for: those visited before
+// its own fit failed for `updates` updates in a row.
+std::vector<std::pair<std::size_t, CPose2D>> track_back(const FieldMap& map, const LocalizeStageOptions& o,
+                                                        const odometry::MotionNoise& noise, const io::SensorLog& log,
+                                                        const std::vector<odometry::TimedPose>& odo, std::size_t from,
+                                                        std::size_t to, const CPose2D& pose) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = from + 1; i-- > to;) order.push_back(i);
+  localization::LocalizerOptions lo = o.filter;
+  lo.seed = static_cast<unsigned long long>(o.seed) + 0x9E3779B9ULL * (from + 1);
+  lo.recovery.enabled = false;  // a tracker that loses the robot stops instead
+  const auto& c = lo.convergence;
+  int bad = 0;
+  std::size_t seen = 0;
+  const Pass back = run_pass(map, lo, noise, log, odo, order, {false, pose, 0.05, 0.02},
+                             [&](const Localizer& loc, std::size_t) {
+                               if (loc.history().size() == seen) return true;  // no update at this scan
+                               seen = loc.history().size();
+                               bad = good_update(loc.history().back(), c) ? 0 : bad + 1;
+                               return bad < c.updates;
+                             });
+  // Drop the scans of the failing streak: from its first bad update on.
+  std::size_t keep = back.scans.size();
+  if (bad >= c.updates) {
+    const std::size_t first_bad = back.update_scan[back.update_scan.size() - static_cast<std::size_t>(bad)];
+    keep = static_cast<std::size_t>(std::find(back.scans.begin(), back.scans.end(), first_bad) - back.scans.begin());
+  }
+  std::vector<std::pair<std::size_t, CPose2D>> out;
+  for (std::size_t k = 0; k < keep; ++k) out.emplace_back(back.scans[k], back.pose[k]);
+  return out;
+}
+
+io::GeoRef georef(const io::OccupancyGrid& g) {
+  io::GeoRef geo;
+  geo.resolution = g.resolution;
+  geo.origin_x = g.origin_x;
+  geo.origin_y = g.origin_y;
+  geo.width = g.width;
+  geo.height = g.height;
+  return geo;
+}
+
+io::ColorImage map_image(const io::OccupancyGrid& g) {
+  io::ColorImage img;
+  img.width = g.width;
+  img.height = g.height;
+  img.rgb.resize(static_cast<std::size_t>(g.width) * g.height * 3);
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c) {
+      const auto grey = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - g.at(c, g.height - 1 - r))));
+      std::uint8_t* px = &img.rgb[(static_cast<std::size_t>(r) * g.width + c) * 3];
+      px[0] = px[1] = px[2] = grey;
+    }
+  return img;
+}
+
+void write_snapshot(const std::string& dir, std::size_t scan, const FieldMap& map, const Localizer& loc,
+                    const std::vector<odometry::TimedPose>& path) {
+  const io::GeoRef geo = georef(map.grid());
+  io::ColorImage img = map_image(map.grid());
+  std::vector<std::pair<double, double>> cloud;
+  for (const auto& p : loc.particles()) cloud.emplace_back(p.x(), p.y());
+  io::draw_points(img, geo, cloud, {0, 170, 0}, 1);
+  io::draw_polylines(img, geo, {polyline(path, {220, 0, 0})});
+  const auto& e = loc.estimate().pose;
+  io::draw_points(img, geo, {{e.x(), e.y()}}, {0, 60, 255}, 3);
+  fs::create_directories(dir + "snapshots");
+  io::write_color_png(dir + "snapshots/snapshot_" + std::to_string(scan) + ".png", img);
+}
+
+}  // namespace
+
+void bind_localize_options(OptionTable& t, LocalizeStageOptions& o) {
+  auto& f = o.filter;
+  auto& m = o.field;
+  t.describe_section("localize",
+                     "Monte-Carlo localization on a saved map instead of SLAM (set map to switch it on).");
+  t.add_path("localize", "map", &o.map,
+             "The saved map: a .gridmap (as slam_app writes it) or a map_server .yaml. Empty: SLAM as usual.");
+  t.add("localize", "initial", &o.initial,
+        "Start pose X,Y,YAW (m, m, rad) in the map's frame: tracking from there. Empty: global localization.");
+  t.add("localize", "initial_spread_xy", &o.initial_spread_xy, "Std of the start particles around initial (m).");
+  t.add("localize", "initial_spread_yaw", &o.initial_spread_yaw, "Std of the start particles' heading (rad).");
+  t.add("localize", "seed", &o.seed, "Random seed: the same seed gives the same result.");
+  t.add("localize", "snapshot_every", &o.snapshot_every,
+        "Write snapshots/snapshot_<scan>.png (map, particles, path) every N scans; 0 = off.");
+  t.add("localize", "backfill", &o.backfill,
+        "Poses before convergence (and while lost) from tracking the log backwards from where it converged.");
+  t.add("localize", "update_distance", &f.update_distance, "Odometry travel (m) between filter updates.");
+  t.add("localize", "update_angle", &f.update_angle, "Odometry rotation (rad) between filter updates.");
+  t.add("localize", "resample_threshold", &f.resample_threshold, "Resample when ESS < this share of the particles.");
+  t.add("localize", "global_particles", &f.global_particles, "Particles spread over the free space (global).");
+  t.add("localize", "tracking_particles", &f.tracking_particles, "Particles around the initial pose (tracking).");
+  t.add("localize", "min_particles", &f.kld.min_particles, "KLD-sampling: fewest particles.");
+  t.add("localize", "max_particles", &f.kld.max_particles, "KLD-sampling: the ceiling.");
+  t.add("localize", "kld_epsilon", &f.kld.epsilon, "KLD-sampling: bound on the KL distance to the posterior.");
+  t.add("localize", "kld_delta", &f.kld.delta, "KLD-sampling: the bound holds with probability 1 - kld_delta.");
+  t.add("localize", "kld_bin_xy", &f.kld.bin_xy, "KLD-sampling: bin size in x and y (m).");
+  t.add("localize", "kld_bin_yaw", &f.kld.bin_theta, "KLD-sampling: bin size in heading (rad).");
+  t.add("localize", "recovery", &f.recovery.enabled,
+        "Augmented MCL: inject random particles when the scan fit collapses (kidnapping).");
+  t.add("localize", "recovery_alpha_slow", &f.recovery.alpha_slow, "Long-term average rate of the fit, per update.");
+  t.add("localize", "recovery_alpha_fast", &f.recovery.alpha_fast, "Short-term average rate of the fit, per update.");
+  t.add("localize", "recovery_threshold", &f.recovery.threshold,
+        "Inject once the short-term fit falls below this share of the long-term one.");
+  t.add("localize", "recovery_max_share", &f.recovery.max_share, "At most this share of a resampling is random.");
+  t.add("localize", "converged_weight", &f.convergence.min_weight,
+        "Converged: the main cluster holds at least this share of the weight...");
+  t.add("localize", "converged_xy_std", &f.convergence.max_xy_std, "...its position spread is below this (m)...");
+  t.add("localize", "converged_yaw_std", &f.convergence.max_theta_std, "...its heading spread below this (rad)...");
+  t.add("localize", "converged_fit", &f.convergence.min_quality,
+        "...and the map explains at least this share of the scan there (0..1)...");
+  t.add("localize", "converged_updates", &f.convergence.updates, "...for this many updates in a row.");
+  t.add("localize", "cluster_xy", &f.convergence.cluster_xy, "Cluster bins (m): particles in touching bins are one cluster.");
+  t.add("localize", "cluster_yaw", &f.convergence.cluster_theta, "Cluster bins in heading (rad).");
+  t.add("localize", "ambiguous_weight", &f.convergence.ambiguous_weight,
+        "A second cluster with at least this share of the weight makes the estimate ambiguous.");
+  t.add("localize", "occupied_threshold", &m.occupied_threshold, "Map cells with p(occupied) above this are obstacles.");
+  t.add("localize", "free_threshold", &m.free_threshold, "Map cells with p(occupied) below this are free space.");
+  t.add("localize", "clearance", &m.clearance, "No particle starts closer than this to an obstacle (m).");
+  t.add("localize", "sigma", &m.sigma, "Likelihood field: std of an end point around the nearest obstacle (m).");
+  t.add("localize", "z_hit", &m.z_hit, "Likelihood field: weight of the field in a point's likelihood.");
+  t.add("localize", "z_rand", &m.z_rand, "Likelihood field: weight of a flat floor (points the map does not explain).");
+  t.add("localize", "beams", &m.beams, "The scan counts as this many independent beams.");
+  t.add("localize", "point_spacing", &m.point_spacing, "End points closer than this to a kept one are dropped (m).");
+  t.add("localize", "max_points", &m.max_points, "At most this many end points per scan.");
+  t.add("localize", "min_range", &m.min_range, "Shorter returns are not used (m).");
+  t.add("localize", "max_range", &m.max_range, "Longer returns are not used (m).");
+  t.add("localize", "refine", &m.refine, "Refine the converged estimate on the likelihood field (Gauss-Newton).");
+  t.add("localize", "refine_iterations", &m.refine_iterations, "Refinement steps.");
+  t.add("localize", "refine_sigma", &m.refine_sigma, "Refinement: std of (1 - field) per end point.");
+}
+
+CPose2D parse_pose(const std::string& key, const std::string& text) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == ',') c = ' ';
+  std::istringstream in(s);
+  double x = 0, y = 0, yaw = 0;
+  std::string rest;
+  if (!(in >> x >> y >> yaw) || (in >> rest) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
+    throw std::runtime_error(key + ": expected X,Y,YAW (m, m, rad), got '" + text + "'");
+  return {x, y, yaw};
+}
+
+std::unique_ptr<FieldMap> load_field_map(const std::string& path, const localization::FieldOptions& o,
+                                         double expected_resolution, std::vector<std::string>& warnings) {
+  const io::OccupancyGrid grid = io::read_occupancy_grid(path);
+  if (std::abs(grid.resolution - expected_resolution) > 1e-6 * expected_resolution)
+    warnings.push_back(path + ": the map's resolution is " + fixed(grid.resolution, 3) + " m, not the " +
+                       fixed(expected_resolution, 3) + " m of [slam] resolution; localizing at the map's resolution");
+  return std::make_unique<FieldMap>(grid, o);
+}
+
+void check_start_pose(const FieldMap& map, const CPose2D& pose, const std::string& key,
+                      std::vector<std::string>& warnings) {
+  const auto& g = map.grid();
+  switch (map.place(pose.x(), pose.y())) {
+    case FieldMap::Place::Outside:
+      throw std::runtime_error(key + " " + pose_text(pose) + " lies outside the map " + g.source + " (x " +
+                               fixed(g.origin_x) + ".." + fixed(g.origin_x + g.width * g.resolution) + ", y " +
+                               fixed(g.origin_y) + ".." + fixed(g.origin_y + g.height * g.resolution) + ")");
+    case FieldMap::Place::Occupied:
+      throw std::runtime_error(key + " " + pose_text(pose) + " lies in an occupied cell of " + g.source +
+                               " (a wall or obstacle): no robot can stand there");
+    case FieldMap::Place::Unknown:
+      warnings.push_back(key + " " + pose_text(pose) + " lies on ground the map never saw free (" + g.source + ")");
+      break;
+    case FieldMap::Place::Free:
+      if (map.clearance(pose.x(), pose.y()) < map.options().clearance)
+        warnings.push_back(key + " " + pose_text(pose) + " lies within " +
+                           fixed(map.clearance(pose.x(), pose.y())) + " m of an obstacle in " + g.source);
+      break;
+  }
+}
+
+bool find_start_pose(const FieldMap& map, const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
+                     const io::SensorLog& log, const std::vector<odometry::TimedPose>& odo, const CPose2D* guess,
+                     CPose2D& pose, std::string& why) {
+  Start start;
+  if (guess) start = {false, *guess, o.initial_spread_xy, o.initial_spread_yaw};
+  const std::size_t n = std::min(log.scans.size(), odo.size());
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  localization::LocalizerOptions lo = o.filter;
+  lo.seed = static_cast<unsigned long long>(o.seed);
+  const Pass fwd = run_pass(map, lo, noise, log, odo, order, start, [](const Localizer& loc, std::size_t) {
+    return !loc.converged();
+  });
+  if (fwd.events.empty()) {
+    const auto& e = fwd.last;
+    why = std::string(guess ? "tracking from the given pose" : "global localization") +
+          " never converged on the map (the heaviest cluster holds " + fixed(100 * e.weight, 0) +
+          " % of the weight, and the map explains " + fixed(100 * e.quality, 0) + " % of the scan there)";
+    return false;
+  }
+  const std::size_t b = fwd.scans.back();
+  const auto back = track_back(map, o, noise, log, odo, b, 0, fwd.pose.back());
+  if (back.empty() || back.back().first != 0) {
+    why = "localization converged at scan " + std::to_string(b) +
+          ", but tracking back to the first scan lost the robot";
+    return false;
+  }
+  pose = back.back().second;
+  return true;
+}
+
+LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
+                                       double expected_resolution, const io::SensorLog& log,
+                                       const std::vector<odometry::TimedPose>& odo, const std::string& dir_in,
+                                       bool quiet) {
+  const auto t_start = Clock::now();
+  LocalizeStageResult result;
+  const std::string dir = dir_in + "/";
+  fs::create_directories(dir);
+  auto map = load_field_map(o.map, o.field, expected_resolution, result.warnings);
+  const double t_map = std::chrono::duration<double>(Clock::now() - t_start).count();
+
+  Start start;
+  if (!o.initial.empty()) {
+    start.global = false;
+    start.pose = parse_pose("[localize] initial", o.initial);
+    start.sigma_xy = o.initial_spread_xy;
+    start.sigma_theta = o.initial_spread_yaw;
+    check_start_pose(*map, start.pose, "[localize] initial", result.warnings);
+  }
+  localization::LocalizerOptions lo = o.filter;
+  lo.seed = static_cast<unsigned long long>(o.seed);
+
+  // Forward pass: the online estimate.
+  const std::size_t n = std::min(log.scans.size(), odo.size());
+  if (n == 0) io::fail(log.source, "no scans to localize");
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  Progress progress("localize", n, !quiet);
+  std::vector<odometry::TimedPose> online;
+  online.reserve(n);
+  std::size_t done = 0;
+  const Pass fwd = run_pass(*map, lo, noise, log, odo, order, start, [&](const Localizer& loc, std::size_t i) {
+    online.push_back({odo[i].t, loc.estimate().pose});
+    if (o.snapshot_every > 0 && i % static_cast<std::size_t>(o.snapshot_every) == 0)
+      write_snapshot(dir, i, *map, loc, online);
+    progress.update(++done);
+    return !g_stop_requested.load();
+  });
+  progress.finish();
+  const double t_forward = std::chrono::duration<double>(Clock::now() - t_start).count() - t_map;
+  const std::size_t m = fwd.scans.size();
+
+  // The trajectory: converged forward poses, backfilled stretches, the rest online.
+  std::vector<CPose2D> pose(fwd.pose.begin(), fwd.pose.end());
+  std::vector<char> vouched(fwd.converged.begin(), fwd.converged.end());
+  std::size_t backfilled = 0;
+  if (o.backfill) {
+    for (std::size_t b = 0; b < m; ++b) {
+      if (!fwd.converged[b] || (b > 0 && fwd.converged[b - 1])) continue;
+      // Scan b starts a converged stretch; fill the unconverged one before it.
+      std::size_t a = b;
+      while (a > 0 && !fwd.converged[a - 1]) --a;
+      for (const auto& [i, p] : track_back(*map, o, noise, log, odo, b, a, fwd.pose[b])) {
+        if (i == b) continue;
+        pose[i] = p;
+        vouched[i] = 1;
+        ++backfilled;
+      }
+    }
+  }
+  result.trajectory.reserve(m);
+  for (std::size_t i = 0; i < m; ++i) result.trajectory.push_back({odo[i].t, pose[i]});
+
+  // What happened, for the summary and the warnings.
+  const auto& c = lo.convergence;
+  const double t0 = odo[0].t;
+  const double travelled = fwd.history.empty() ? 0 : fwd.history.back().distance;
+  std::vector<std::pair<const localization::ConvergenceEvent*, const localization::ConvergenceEvent*>> recoveries;
+  const localization::ConvergenceEvent* first = nullptr;
+  for (std::size_t k = 0; k < fwd.events.size(); ++k) {
+    const auto& e = fwd.events[k];
+    if (e.converged && !first) first = &e;
+    if (!e.converged) recoveries.emplace_back(&e, k + 1 < fwd.events.size() ? &fwd.events[k + 1] : nullptr);
+  }
+  double best_fit = 0, ambiguous_distance = 0;
+  for (std::size_t k = 0; k < fwd.history.size(); ++k) {
+    best_fit = std::max(best_fit, fwd.history[k].estimate.quality);
+    if (k > 0 && fwd.history[k].estimate.ambiguous && !fwd.history[k].estimate.converged)
+      ambiguous_distance += fwd.history[k].distance - fwd.history[k - 1].distance;
+  }
+  const auto& last = fwd.last;
+  if (!first) {
+    result.warnings.push_back(
+        "never converged: after " + fixed(travelled, 1) + " m the heaviest cluster holds " + fixed(100 * last.weight, 0) +
+        " % of the weight (spread " + fixed(last.xy_std) + " m) and the map explains " + fixed(100 * last.quality, 0) +
+        " % of the scan there; trajectory.tum holds the filter's best guess");
+    if (best_fit < c.min_quality)
+      result.warnings.push_back("the log never enters the map: at best the map explains " + fixed(100 * best_fit, 0) +
+                                " % of a scan (" + fixed(100 * c.min_quality, 0) + " % needed); is " + o.map +
+                                " the map of this log?");
+  }
+  if (last.ambiguous && !last.converged)
+    result.warnings.push_back("ambiguous: two clusters, at " + pose_text(last.pose) + " with " +
+                              fixed(100 * last.weight, 0) + " % of the weight and at " + pose_text(last.second) +
+                              " with " + fixed(100 * last.second_weight, 0) +
+                              " %: the map looks the same from both (a symmetric building?)");
+  for (const auto& [lost, found] : recoveries) {
+    if (found) continue;
+    result.warnings.push_back("lost the robot at " + fixed(lost->t - t0, 1) + " s (" + fixed(lost->distance, 1) +
+                              " m) and did not find it again");
+  }
+  if (!quiet) {
+    std::cerr << "localize: " << m << " scans, " << fwd.history.size() << " updates, ";
+    if (first) std::cerr << "converged after " << fixed(first->t - t0, 1) << " s / " << fixed(first->distance, 2) << " m";
+    else std::cerr << "never converged";
+    std::cerr << ", " << recoveries.size() << " time(s) lost, " << fixed(t_forward, 2) << " s\n";
+  }
+
+  // Outputs.
+  result.map_geo = georef(map->grid());
+  {
+    io::ColorImage img = map_image(map->grid());
+    io::draw_polylines(img, result.map_geo, {polyline(result.trajectory, {220, 0, 0}, 2)});
+    if (first) {
+      const auto& p = fwd.pose[fwd.update_scan[first->update]];  // forward: visit order = scan order
+      io::draw_points(img, result.map_geo, {{p.x(), p.y()}}, {0, 170, 0}, 4);
+    }
+    io::write_color_png(dir + "map.png", img);
+  }
+  io::write_tum(dir + "trajectory_online.tum", to_tum(online), "localization: the estimate as known at each stamp");
+
+  result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const double data_s = odo[m - 1].t - t0;
+  Json j;
+  j.begin_object();
+  j.field("map", o.map);
+  j.key("map_info").begin_object();
+  const auto& g = map->grid();
+  j.field("resolution", g.resolution).field("width", double(g.width)).field("height", double(g.height));
+  j.field("origin_x", g.origin_x).field("origin_y", g.origin_y);
+  j.field("obstacle_cells", double(map->obstacle_cells())).field("free_area_m2", map->free_area());
+  j.end_object();
+  j.field("mode", start.global ? "global" : "tracking");
+  if (!start.global) j.key("initial").begin_array().value(start.pose.x()).value(start.pose.y()).value(start.pose.phi()).end_array();
+  j.field("scans", double(m)).field("updates", double(fwd.history.size()));
+  j.field("converged", first != nullptr);
+  j.key("convergence").begin_object();
+  if (first) {
+    j.field("time_s", first->t - t0).field("distance_m", first->distance).field("stamp", first->t);
+    j.field("update", double(first->update)).field("scan", double(fwd.update_scan[first->update]));
+  }
+  j.end_object();
+  j.field("converged_at_end", last.converged);
+  j.field("ambiguous_distance_m", ambiguous_distance);
+  j.key("lost").begin_array();
+  for (const auto& [lost, found] : recoveries) {
+    j.begin_object();
+    j.field("time_s", lost->t - t0).field("distance_m", lost->distance);
+    j.field("recovered", found != nullptr);
+    if (found)
+      j.field("recovered_time_s", found->t - t0)
+          .field("recovered_distance_m", found->distance)
+          .field("recovery_m", found->distance - lost->distance);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("final").begin_object();
+  j.key("pose").begin_array().value(last.pose.x()).value(last.pose.y()).value(last.pose.phi()).end_array();
+  j.field("xy_std", last.xy_std).field("yaw_std", last.theta_std).field("weight", last.weight);
+  j.field("fit", last.quality).field("clusters", double(last.clusters)).field("ambiguous", last.ambiguous);
+  j.end_object();
+  j.field("best_fit", best_fit);
+  j.field("backfilled_scans", double(backfilled));
+  j.field("unvouched_scans", double(std::count(vouched.begin(), vouched.end(), 0)));
+  // Per update: time since the first scan, odometry travel, particles, fit, random particles injected.
+  std::vector<double> ut, ud, up, uq, ui;
+  for (const auto& r : fwd.history) {
+    ut.push_back(r.t - t0), ud.push_back(r.distance), up.push_back(double(r.particles));
+    uq.push_back(r.estimate.quality), ui.push_back(double(r.injected));
+  }
+  j.key("per_update").begin_object();
+  j.field("time_s", ut).field("distance_m", ud).field("particles", up).field("fit", uq).field("injected", ui);
+  j.end_object();
+  j.field("final_particles", double(fwd.final_particles));
+  j.field("distance_m", travelled).field("data_s", data_s);
+  j.field("map_s", t_map).field("forward_s", t_forward).field("seconds", result.seconds);
+  j.field("x_real_time", result.seconds > 0 ? data_s / result.seconds : 0.0);
+  j.key("warnings").begin_array();
+  for (const auto& w : result.warnings) j.value(w);
+  j.end_array();
+  j.end_object();
+  result.summary_json = j.str();
+  return result;
+}
+
+}  // namespace slam::app
