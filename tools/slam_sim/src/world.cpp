@@ -65,7 +65,7 @@ std::string trim(const std::string& s) {
 /// and keys never read are reported as unknown.
 class Ini {
  public:
-  explicit Ini(const std::string& path) : path_(path) {
+  Ini(const std::string& path, const std::vector<std::string>& overrides) : path_(path) {
     if (!fs::is_regular_file(path)) io::fail(path, "scenario ini not found");
     try {
       cfg_ = std::make_unique<mrpt::config::CConfigFile>(path);
@@ -73,6 +73,13 @@ class Ini {
       io::fail(path, std::string("cannot parse ini: ") + e.what());
     }
     check_duplicates();
+    for (const auto& o : overrides) {
+      const auto dot = o.find('.'), eq = o.find('=');
+      if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2)
+        io::fail(path, "override '" + o + "': expected SECTION.KEY=VALUE");
+      cfg_->write(o.substr(0, dot), o.substr(dot + 1, eq - dot - 1), o.substr(eq + 1));
+    }
+    cfg_->discardSavingChanges();  // overrides live in memory only: never write them into the file
   }
   const std::string& path() const { return path_; }
 
@@ -357,8 +364,8 @@ std::string resolve(const std::string& ini_path, const std::string& p) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& ini_path, long long seed_override) {
-  Ini ini(ini_path);
+Scenario load_scenario(const std::string& ini_path, long long seed_override, const std::vector<std::string>& overrides) {
+  Ini ini(ini_path, overrides);
   Scenario sc;
   sc.ini_path = ini_path;
   sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());

@@ -171,7 +171,11 @@ struct Scenario {
 
 /// Reads a scenario ini (MRPT ini dialect). Throws io::InputError
 /// "<file>: [section] key: problem" for missing files, unknown sections or
-/// keys, and malformed values. `seed_override` (>= 0) replaces [world] seed.
-Scenario load_scenario(const std::string& ini_path, long long seed_override = -1);
+/// keys, and malformed values. `seed_override` (>= 0) replaces [world] seed
+/// for every noise stream; generated geometry ([walls] rooms) keeps the
+/// ini's own seed, so a different seed gives new noise in the same building.
+/// `overrides` ("section.key=value") replace or add keys before reading.
+Scenario load_scenario(const std::string& ini_path, long long seed_override = -1,
+                       const std::vector<std::string>& overrides = {});
 
 }  // namespace slam::sim
