@@ -465,13 +465,16 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
   j.field("backfilled_scans", double(backfilled));
   j.field("unvouched_scans", double(std::count(vouched.begin(), vouched.end(), 0)));
   // Per update: time since the first scan, odometry travel, particles, fit, random particles injected.
-  std::vector<double> ut, ud, up, uq, ui;
+  std::vector<double> ut, ud, up, uq, ui, uw, us, ur;
   for (const auto& r : fwd.history) {
     ut.push_back(r.t - t0), ud.push_back(r.distance), up.push_back(double(r.particles));
     uq.push_back(r.estimate.quality), ui.push_back(double(r.injected));
+    uw.push_back(r.estimate.weight), us.push_back(r.estimate.second_weight), ur.push_back(double(r.estimate.rivals));
   }
+  // Per update: the main place's share of the belief, the next place's, the rivals followed.
   j.key("per_update").begin_object();
   j.field("time_s", ut).field("distance_m", ud).field("particles", up).field("fit", uq).field("injected", ui);
+  j.field("weight", uw).field("second_weight", us).field("rivals", ur);
   j.end_object();
   j.field("final_particles", double(fwd.final_particles));
   j.field("distance_m", travelled).field("data_s", data_s);

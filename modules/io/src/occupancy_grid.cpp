@@ -106,7 +106,7 @@ void check_header(const std::string& path, const std::string& bytes) {
   const double res = f[4], cells_x = (static_cast<double>(f[1]) - f[0]) / res, cells_y = (static_cast<double>(f[3]) - f[2]) / res;
   if (!(res >= 1e-3 && res <= 10) || !(cells_x >= 0) || !(cells_y >= 0) || !std::isfinite(cells_x * cells_y))
     fail(path, "not an MRPT gridmap: implausible bounds or resolution in its header");
-  const double cells = std::ceil(cells_x) * std::ceil(cells_y);
+  const double cells = std::round(cells_x) * std::round(cells_y);  // as MRPT sizes it
   if (cells > kMaxCells) fail(path, "the map has more than 400 million cells");
   if (cells * bits / 8 > static_cast<double>(bytes.size()))
     fail(path, "not an MRPT gridmap: its header announces more cells than the file holds (truncated?)");

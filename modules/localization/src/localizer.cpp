@@ -1,6 +1,7 @@
 #include "slam/localization/localizer.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -49,7 +50,8 @@ void check(const LocalizerOptions& o) {
   if (!(c.min_weight > 0.5 && c.min_weight <= 1)) bad("converged_weight must lie in (0.5, 1]");
   if (c.updates < 1) bad("converged_updates must be >= 1");
   if (c.rival_particles < 1 || c.max_rivals < 0) bad("rival_particles must be >= 1, max_rivals >= 0");
-  if (!(c.rival_min_share > 0 && c.rival_min_share < c.ambiguous_weight)) bad("need 0 < rival_min_share < ambiguous_weight");
+  if (!(c.rival_min_share > 0 && c.rival_min_share < c.rival_spawn_share && c.rival_spawn_share <= c.ambiguous_weight))
+    bad("need 0 < rival_min_share < rival_spawn_share <= ambiguous_weight");
 }
 
 Localizer::Localizer(const LocalizerOptions& options, const odometry::MotionNoise& noise, const FreeSpace& free_space)
@@ -135,6 +137,16 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   }
   odometry_last_ = odometry_at_update_ = odometry;
 
+  // A place belongs to one component: cloud particles that drifted into a
+  // rival's place leave the cloud.
+  if (components_.size() > 1)
+    for (std::size_t i = 0; i < components_[0].poses.size(); ++i)
+      for (std::size_t k = 1; k < components_.size(); ++k)
+        if (!distinct(components_[0].poses[i], components_[k].summary.mean)) {
+          components_[0].log_weights[i] = -std::numeric_limits<double>::infinity();
+          break;
+        }
+
   // Scores, and one temperature for every component, so their evidence compares.
   const std::size_t nc = components_.size();
   std::vector<std::vector<Score>> scores(nc);
@@ -146,20 +158,34 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     const auto prior = normalised(c.log_weights);
     for (std::size_t i = 0; i < c.poses.size(); ++i) w_avg += c.share * prior[i] * scores[k][i].quality;
   }
-  // Each component's evidence updates its share (in logs: sum_i w_i l_i^(1/T)).
+  // Each component's share grows with how well its place explains the scan:
+  // the mean likelihood of its best particles (a tenth, at least five), not
+  // of all of them, so a component's spread (a rival just split off, the
+  // cloud's stragglers) does not count against its place.
   std::vector<double> log_share(nc);
+  std::vector<double> fits;
   for (std::size_t k = 0; k < nc; ++k) {
     auto& c = components_[k];
     const auto prior = normalised(c.log_weights);
+    fits.clear();
     double top = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < c.poses.size(); ++i) {
-      c.log_weights[i] = std::log(std::max(prior[i], 1e-300)) + scores[k][i].log_likelihood / temperature;
+      const double l = scores[k][i].log_likelihood / temperature;
+      if (prior[i] > 0) fits.push_back(l);
+      c.log_weights[i] = std::log(std::max(prior[i], 1e-300)) + l;
       top = std::max(top, c.log_weights[i]);
     }
-    double sum = 0;
-    for (double l : c.log_weights) sum += std::exp(l - top);
-    log_share[k] = std::log(std::max(c.share, 1e-300)) + top + std::log(sum);
     for (double& l : c.log_weights) l -= top;  // bounded
+    const std::size_t m = std::min(fits.size(), std::max<std::size_t>(5, fits.size() / 10));
+    double evidence = -std::numeric_limits<double>::infinity();
+    if (m > 0) {
+      std::nth_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m - 1), fits.end(), std::greater<>());
+      const double peak = *std::max_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m));
+      double sum = 0;
+      for (std::size_t i = 0; i < m; ++i) sum += std::exp(fits[i] - peak);
+      evidence = peak + std::log(sum / static_cast<double>(m));
+    }
+    log_share[k] = std::log(std::max(c.share, 1e-300)) + evidence;
   }
   // A new rival starts from the cloud's particles near its place, often off
   // it: its share stands still for its first few updates while they settle.
@@ -327,7 +353,8 @@ bool Localizer::distinct(const mrpt::poses::CPose2D& a, const mrpt::poses::CPose
 void Localizer::resample_rival(Component& r, const std::vector<double>& w) {
   double s2 = 0;
   for (double x : w) s2 += x * x;
-  if (1.0 / s2 >= 0.5 * static_cast<double>(r.poses.size())) return;
+  // Settling rivals resample at every update, so they close in on their place.
+  if (r.age > options_.convergence.updates && 1.0 / s2 >= 0.5 * static_cast<double>(r.poses.size())) return;
   // Systematic, at the rival's fixed size.
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::vector<mrpt::poses::CPose2D> next;
@@ -346,17 +373,13 @@ void Localizer::resample_rival(Component& r, const std::vector<double>& w) {
 void Localizer::spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
                              const std::vector<double>& w) {
   const auto& c = options_.convergence;
-  // Two or more places hold a real share: each becomes a component of the
-  // same size (the cloud's main one too, so none starts ahead by having had
-  // more particles), and the scans decide between them.
-  std::size_t heavy = 0;
-  for (const auto& cl : clusters) heavy += components_[0].share * cl.weight >= c.ambiguous_weight;
-  if (heavy < 2 && components_.size() == 1) return;
+  // Every other place with a real share becomes a component of its own;
+  // the cloud keeps its main one.
   std::normal_distribution<double> n01(0.0, 1.0);
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
+  for (std::size_t k = 1; k < clusters.size(); ++k) {
     if (static_cast<int>(components_.size()) - 1 >= c.max_rivals) return;
     const Cluster& cl = clusters[k];
-    if (components_[0].share * cl.weight < c.ambiguous_weight) break;  // heaviest first
+    if (components_[0].share * cl.weight < c.rival_spawn_share) break;  // heaviest first
     bool known = false;
     for (std::size_t j = 1; j < components_.size(); ++j) known = known || !distinct(components_[j].summary.mean, cl.mean);
     if (known) continue;

@@ -45,8 +45,11 @@ struct ConvergenceOptions {
   /// (a mixture particle filter, Vermaak et al. 2003): chance cannot make
   /// the filter drop one of two places that fit alike, only the scans can.
   /// A component whose share of the belief falls below rival_min_share ends.
+  /// Places with at least rival_spawn_share of the belief split off while
+  /// the search goes on (at most max_rivals at a time).
   int rival_particles = 300;
-  int max_rivals = 4;
+  int max_rivals = 8;
+  double rival_spawn_share = 0.02;
   double rival_min_share = 1e-3;
 };
 
