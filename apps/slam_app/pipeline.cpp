@@ -19,7 +19,9 @@
 #include "slam/io/rosbag.hpp"
 #include "slam/odometry/imu_heading.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/log_checks.hpp"
 #include "slam/io/map_image.hpp"
+#include "slam/io/output_folder.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/odometry/scan_odometry.hpp"
 #include "slam/rbpf/map_update.hpp"
@@ -100,7 +102,20 @@ std::vector<odometry::TimedPose> odometry_at_scans(io::SensorLog& log, bool pref
   }
   std::vector<odometry::TimedPose> out;
   out.reserve(log.scans.size());
-  const bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
+  // Reports are placed at the scans by stamp: with most scan stamps repeating
+  // (some Radish logs have one stamp for all), only the pose stored with
+  // each scan can place it.
+  std::size_t repeats = 0;
+  for (std::size_t i = 1; i < log.scans.size(); ++i) repeats += log.scans[i]->timestamp == log.scans[i - 1]->timestamp;
+  const bool stamps_place_scans = repeats * 2 < log.scans.size();
+  bool use_reports = reports.size() >= 2 && (prefer_reports || log.scan_odometry.empty());
+  if (use_reports && !stamps_place_scans && !log.scan_odometry.empty()) {
+    use_reports = false;
+    log.warnings.push_back(std::filesystem::path(log.source).filename().string() + ": " + std::to_string(repeats) +
+                           " of " + std::to_string(log.scans.size()) +
+                           " scan stamps repeat the previous one, so the odometry reports cannot be placed at the "
+                           "scans; used the pose stored with each scan instead");
+  }
   if (!use_reports && log.scan_odometry.empty())
     io::fail(log.source, "no odometry: the log has neither odometry reports nor poses with its scans");
   for (std::size_t i = 0; i < log.scans.size(); ++i) {
@@ -137,6 +152,21 @@ void clip(io::SensorLog& log, double max_seconds) {
 }  // namespace
 
 void Pipeline::run() {
+  // The output folder is checked before any work; the run writes into its
+  // staging folder, which replaces the previous outputs as a set at the end.
+  io::OutputFolder output(config_.output.dir);
+  try {
+    run_into(output);
+  } catch (const io::InputError& e) {
+    // Name the output file where it was going, not where it was staged.
+    std::string m = e.what();
+    const std::string staged = output.staging();
+    for (std::size_t p; (p = m.find(staged)) != std::string::npos;) m.replace(p, staged.size(), output.dir());
+    throw io::InputError(m);
+  }
+}
+
+void Pipeline::run_into(io::OutputFolder& output) {
   AppConfig c = config_;
   if (c.input.format == "auto") {
     c.input.format = io::detect_format(c.input.path);
@@ -151,10 +181,21 @@ void Pipeline::run() {
   const auto t_start = Clock::now();
   Json stages;
   stages.begin_object();
+  const std::string& out_dir = output.staging();
 
   auto t0 = Clock::now();
-  io::SensorLog log = load_log(c);
+  io::SensorLog log;
+  try {
+    log = load_log(c);
+  } catch (const std::bad_alloc&) {
+    io::fail(c.input.path, "out of memory while loading (a corrupt file declaring more data than it holds?)");
+  }
+  if (g_stop_requested) throw Interrupted("interrupted while loading the data");
   clip(log, c.input.max_seconds);
+  io::check_log(log);
+  if (output.stale_removed() > 0)
+    log.warnings.push_back(c.output.dir + ": removed " + std::to_string(output.stale_removed()) +
+                           " temporary files or folders that a killed run left behind");
   stages.field("load_s", seconds_since(t0));
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
@@ -166,7 +207,11 @@ void Pipeline::run() {
   if (c.input.format == "ece276a") {
     odometry::OdometryOptions oo = c.odometry;
     oo.use_imu = c.input.use_imu && !log.imu.empty();
-    const auto steps = odometry::motion_steps(log, oo, &imu_fallback);
+    odometry::MotionStats motion;
+    const auto steps = odometry::motion_steps(log, oo, &motion);
+    odometry::check_motion(motion, steps.size(), oo, log.files.encoders.empty() ? log.source : log.files.encoders,
+                           log.warnings);
+    imu_fallback = motion.imu_fallback_steps;
     const auto odom = odometry::dead_reckoning(steps);
     if (odom.empty()) io::fail(log.source, "no encoder samples to process");
     path_length = odometry::path_length(steps);
@@ -181,6 +226,12 @@ void Pipeline::run() {
     dead_reckoning = odometry_at_scans(log, bag || c.carmen.odometry == "odom",
                                        bag ? c.rosbag.repair_reversing : c.carmen.repair_reversing,
                                        bag && c.input.use_imu, c.odometry.imu_cutoff_hz);
+    double fastest = 0;
+    if (const std::size_t jumps = odometry::limit_speed(dead_reckoning, c.odometry.max_speed, &fastest))
+      log.warnings.push_back(fs::path(log.source).filename().string() + ": " + std::to_string(jumps) + " of " +
+                             std::to_string(dead_reckoning.size() - 1) +
+                             " odometry steps between scans move faster than [odometry] max_speed (up to " +
+                             std::to_string(std::lround(fastest)) + " m/s); they were taken as no motion");
     for (std::size_t i = 1; i < dead_reckoning.size(); ++i)
       path_length += dead_reckoning[i].pose.distanceTo(dead_reckoning[i - 1].pose);
   }
@@ -198,7 +249,7 @@ void Pipeline::run() {
   if (localize) {
     if (log.scans.empty()) io::fail(log.source, "no laser scans to localize");
     localized = run_localize_stage(c.localize, c.motion_noise, c.slam.filter.map.resolution, log, dead_reckoning,
-                                   c.output.dir, c.quiet);
+                                   out_dir, c.quiet);
     estimate = localized.trajectory;
     stages.field("localize_s", localized.seconds);
     warn(localized.warnings);
@@ -217,16 +268,18 @@ void Pipeline::run() {
                 << ")\n";
   }
   if (run_slam) {
-    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet,
+    slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, out_dir, c.quiet,
                           initial ? &*initial : nullptr);
     estimate = slam.trajectory;
+    // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
+    if (g_stop_requested && dead_reckoning.size() > estimate.size()) dead_reckoning.resize(estimate.size());
     stages.field("slam_s", slam.seconds);
   }
   RefineStageResult refined;
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
                           dead_reckoning.size() == log.scans.size();
   if (run_refine) {
-    io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
+    io::write_tum(out_dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
     refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
     estimate = refined.trajectory;
     stages.field("refine_s", refined.seconds);
@@ -237,14 +290,13 @@ void Pipeline::run() {
     const auto& f = c.slam.filter;
     const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle,
                                                initial ? &initial->map : nullptr);
-    slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
+    slam.map_geo = write_map_outputs(out_dir, map, dead_reckoning, estimate);
     stages.field("refined_map_s", seconds_since(t_map));
   }
 
   // Outputs.
   t0 = Clock::now();
-  fs::create_directories(c.output.dir);
-  const std::string dir = c.output.dir + "/";
+  const std::string dir = out_dir + "/";
   io::write_tum(dir + "trajectory.tum", to_tum(estimate), "final estimate, one row per lidar (else encoder) stamp");
   io::write_tum(dir + "dead_reckoning.tum", to_tum(dead_reckoning), "dead reckoning from encoders + IMU");
   {
@@ -264,7 +316,7 @@ void Pipeline::run() {
   TextureStageResult texture;
   if (c.input.use_camera) {
     texture = run_texture_stage(c.texture, log, estimate,
-                                run_slam ? &slam.map_geo : (localize ? &localized.map_geo : nullptr), c.output.dir,
+                                run_slam ? &slam.map_geo : (localize ? &localized.map_geo : nullptr), out_dir,
                                 c.quiet);
     stages.field("texture_s", texture.seconds);
   }
@@ -300,8 +352,9 @@ void Pipeline::run() {
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();
   io::write_text_file(dir + "summary.json", j.str() + "\n");
+  output.commit();
   if (!c.quiet) {
-    std::cerr << "wrote " << estimate.size() << " poses to " << dir << "trajectory.tum; final pose " << end
+    std::cerr << "wrote " << estimate.size() << " poses to " << c.output.dir << "/trajectory.tum; final pose " << end
               << "; path " << path_length << " m\n";
   }
 }
