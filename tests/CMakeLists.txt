@@ -31,3 +31,9 @@ if(TARGET fault_suite_test)
     FAULT_WORLD_INI="${CMAKE_CURRENT_SOURCE_DIR}/fault/fault_world.ini")
   add_dependencies(fault_suite_test slam_app slam_sim)
 endif()
+
+# Localization on a saved map, end to end on simulated worlds (config/localize.ini).
+slam_test(localize_app_test SOURCES localize_app_test.cpp LIBS slam::io)
+if(TARGET localize_app_test)
+  add_dependencies(localize_app_test slam_app slam_sim)
+endif()

@@ -181,6 +181,10 @@ void bind_localize_options(OptionTable& t, LocalizeStageOptions& o) {
         "Write snapshots/snapshot_<scan>.png (map, particles, path) every N scans; 0 = off.");
   t.add("localize", "backfill", &o.backfill,
         "Poses before convergence (and while lost) from tracking the log backwards from where it converged.");
+  t.add("localize", "alike_fit", &o.alike_fit,
+        "Two places whose scan fits differ by at most this (0..1) look alike...");
+  t.add("localize", "alike_distance", &o.alike_distance,
+        "...and looking alike for this many m of travel gives the 'ambiguous' warning, even once converged.");
   t.add("localize", "update_distance", &f.update_distance, "Odometry travel (m) between filter updates.");
   t.add("localize", "update_angle", &f.update_angle, "Odometry rotation (rad) between filter updates.");
   t.add("localize", "resample_threshold", &f.resample_threshold, "Resample when ESS < this share of the particles.");
@@ -374,11 +378,33 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
     if (e.converged && !first) first = &e;
     if (!e.converged) recoveries.emplace_back(&e, k + 1 < fwd.events.size() ? &fwd.events[k + 1] : nullptr);
   }
-  double best_fit = 0, ambiguous_distance = 0;
+  double best_fit = 0, ambiguous_distance = 0, alike_distance = 0;
+  const localization::Estimate* alike = nullptr;  // the last update where two places looked alike
   for (std::size_t k = 0; k < fwd.history.size(); ++k) {
-    best_fit = std::max(best_fit, fwd.history[k].estimate.quality);
-    if (k > 0 && fwd.history[k].estimate.ambiguous && !fwd.history[k].estimate.converged)
-      ambiguous_distance += fwd.history[k].distance - fwd.history[k - 1].distance;
+    const auto& e = fwd.history[k].estimate;
+    best_fit = std::max(best_fit, e.quality);
+    const double step = k > 0 ? fwd.history[k].distance - fwd.history[k - 1].distance : 0.0;
+    if (e.ambiguous && !e.converged) ambiguous_distance += step;
+    if (e.ambiguous && e.quality >= c.min_quality && std::abs(e.quality - e.second_quality) <= o.alike_fit) {
+      alike_distance += step;
+      alike = &e;
+    }
+  }
+  // Augmented MCL's searches: stretches of updates that injected random particles.
+  struct Search {
+    const localization::UpdateRecord *from, *to;
+    std::size_t injected;
+  };
+  std::vector<Search> searches;
+  for (std::size_t k = 0; k < fwd.history.size(); ++k) {
+    const auto& r = fwd.history[k];
+    if (r.injected == 0) continue;
+    if (!searches.empty() && searches.back().to == &fwd.history[k - 1]) {
+      searches.back().to = &r;
+      searches.back().injected += r.injected;
+    } else {
+      searches.push_back({&r, &r, r.injected});
+    }
   }
   const auto& last = fwd.last;
   if (!first) {
@@ -396,6 +422,12 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
                               fixed(100 * last.weight, 0) + " % of the weight and at " + pose_text(last.second) +
                               " with " + fixed(100 * last.second_weight, 0) +
                               " %: the map looks the same from both (a symmetric building?)");
+  else if (alike_distance >= o.alike_distance)
+    result.warnings.push_back(
+        "ambiguous: two clusters explained the scans alike (fits within " + fixed(100 * o.alike_fit, 0) +
+        " %) for " + fixed(alike_distance, 1) + " m, last at " + pose_text(alike->pose) + " and " +
+        pose_text(alike->second) + "; the filter then chose " + pose_text(last.pose) +
+        " on small differences of the map: the building may look the same from both");
   for (const auto& [lost, found] : recoveries) {
     if (found) continue;
     result.warnings.push_back("lost the robot at " + fixed(lost->t - t0, 1) + " s (" + fixed(lost->distance, 1) +
@@ -405,7 +437,8 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
     std::cerr << "localize: " << m << " scans, " << fwd.history.size() << " updates, ";
     if (first) std::cerr << "converged after " << fixed(first->t - t0, 1) << " s / " << fixed(first->distance, 2) << " m";
     else std::cerr << "never converged";
-    std::cerr << ", " << recoveries.size() << " time(s) lost, " << fixed(t_forward, 2) << " s\n";
+    std::cerr << ", " << recoveries.size() << " time(s) lost, " << searches.size() << " search(es) with random particles, "
+              << fixed(t_forward, 2) << " s\n";
   }
 
   // Outputs.
@@ -443,7 +476,19 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
   }
   j.end_object();
   j.field("converged_at_end", last.converged);
-  j.field("ambiguous_distance_m", ambiguous_distance);
+  j.field("ambiguous_distance_m", ambiguous_distance).field("alike_distance_m", alike_distance);
+  // Kidnappings and other losses as augmented MCL saw them: where the scans
+  // stopped fitting, how many random particles it took and how far it went.
+  j.key("searches").begin_array();
+  for (const auto& sr : searches)
+    j.begin_object()
+        .field("time_s", sr.from->t - t0)
+        .field("distance_m", sr.from->distance)
+        .field("end_time_s", sr.to->t - t0)
+        .field("end_distance_m", sr.to->distance)
+        .field("injected", double(sr.injected))
+        .end_object();
+  j.end_array();
   j.key("lost").begin_array();
   for (const auto& [lost, found] : recoveries) {
     j.begin_object();
@@ -460,6 +505,10 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
   j.key("pose").begin_array().value(last.pose.x()).value(last.pose.y()).value(last.pose.phi()).end_array();
   j.field("xy_std", last.xy_std).field("yaw_std", last.theta_std).field("weight", last.weight);
   j.field("fit", last.quality).field("clusters", double(last.clusters)).field("ambiguous", last.ambiguous);
+  if (last.second_weight > 0) {
+    j.key("second").begin_array().value(last.second.x()).value(last.second.y()).value(last.second.phi()).end_array();
+    j.field("second_weight", last.second_weight).field("second_fit", last.second_quality);
+  }
   j.end_object();
   j.field("best_fit", best_fit);
   j.field("backfilled_scans", double(backfilled));

@@ -24,6 +24,12 @@ struct LocalizeStageOptions {
   /// Poses before the filter converged (and while it was lost) come from
   /// tracking the log backwards from where it converged next.
   bool backfill = true;
+  /// Look-alike places: two places whose fits differ by at most alike_fit
+  /// while the second holds the ambiguous_weight, for alike_distance m of
+  /// travel, give the "ambiguous" warning even when the filter then settles
+  /// on one (small differences of the map decided, not the building).
+  double alike_fit = 0.02;
+  double alike_distance = 2.0;
   localization::LocalizerOptions filter;
   localization::FieldOptions field;
 };

@@ -50,6 +50,8 @@ void check(const LocalizerOptions& o) {
   if (!(c.min_weight > 0.5 && c.min_weight <= 1)) bad("converged_weight must lie in (0.5, 1]");
   if (c.updates < 1) bad("converged_updates must be >= 1");
   if (c.rival_particles < 1 || c.max_rivals < 0) bad("rival_particles must be >= 1, max_rivals >= 0");
+  if (!(c.rival_fit_margin >= 0 && c.rival_fit_margin <= 1)) bad("rival_fit_margin must lie in [0, 1]");
+  if (!(c.share_forgetting >= 0 && c.share_forgetting < 1)) bad("share_forgetting must lie in [0, 1)");
   if (!(c.rival_min_share > 0 && c.rival_min_share < c.rival_spawn_share && c.rival_spawn_share <= c.ambiguous_weight))
     bad("need 0 < rival_min_share < rival_spawn_share <= ambiguous_weight");
 }
@@ -123,15 +125,16 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   const mrpt::poses::CPose2D motion = odometry - odometry_at_update_;
   if (updated_) {
     distance_ += odometry.distanceTo(odometry_last_);
-    // A new rival starts from whatever particles the cloud had at its place,
-    // often off it: while it settles, a floor on its motion noise lets it
-    // find the place. After that it moves as the cloud does, so their
-    // evidence compares.
+    // While the search goes on, a floor on the motion noise lets the few
+    // particles at a place, which rarely start on its peak, find it
+    // (roughening, Gordon et al. 1993); a new rival, split off from the
+    // cloud's particles there, gets it until it settles. The cloud and the
+    // settled rivals move alike, so their evidence compares.
     odometry::MotionNoise roam = noise_;
     roam.xy_min = std::max(roam.xy_min, 0.03);
     roam.theta_min = std::max(roam.theta_min, 0.015);
     for (std::size_t k = 0; k < components_.size(); ++k) {
-      const bool settling = k > 0 && components_[k].age < options_.convergence.updates;
+      const bool settling = !converged_ || (k > 0 && components_[k].age < options_.convergence.updates);
       for (auto& p : components_[k].poses) p = p + (settling ? roam : noise_).sample(motion, rng_);
     }
   }
@@ -159,11 +162,11 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     for (std::size_t i = 0; i < c.poses.size(); ++i) w_avg += c.share * prior[i] * scores[k][i].quality;
   }
   // Each component's share grows with how well its place explains the scan:
-  // the mean likelihood of its best particles (a tenth, at least five), not
-  // of all of them, so a component's spread (a rival just split off, the
-  // cloud's stragglers) does not count against its place.
+  // the prior-weighted mean likelihood of its best particles (a tenth, at
+  // least five), not of all of them, so a component's spread (a rival just
+  // split off, the cloud's stragglers) does not count against its place.
   std::vector<double> log_share(nc);
-  std::vector<double> fits;
+  std::vector<std::pair<double, double>> fits;  // (log-likelihood, prior weight)
   for (std::size_t k = 0; k < nc; ++k) {
     auto& c = components_[k];
     const auto prior = normalised(c.log_weights);
@@ -171,7 +174,7 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     double top = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < c.poses.size(); ++i) {
       const double l = scores[k][i].log_likelihood / temperature;
-      if (prior[i] > 0) fits.push_back(l);
+      if (prior[i] > 0) fits.emplace_back(l, prior[i]);
       c.log_weights[i] = std::log(std::max(prior[i], 1e-300)) + l;
       top = std::max(top, c.log_weights[i]);
     }
@@ -180,21 +183,39 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     double evidence = -std::numeric_limits<double>::infinity();
     if (m > 0) {
       std::nth_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m - 1), fits.end(), std::greater<>());
-      const double peak = *std::max_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m));
-      double sum = 0;
-      for (std::size_t i = 0; i < m; ++i) sum += std::exp(fits[i] - peak);
-      evidence = peak + std::log(sum / static_cast<double>(m));
+      double peak = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < m; ++i) peak = std::max(peak, fits[i].first);
+      double sum = 0, mass = 0;
+      for (std::size_t i = 0; i < m; ++i) sum += fits[i].second * std::exp(fits[i].first - peak), mass += fits[i].second;
+      evidence = peak + std::log(sum / mass);
     }
     log_share[k] = std::log(std::max(c.share, 1e-300)) + evidence;
   }
+  // The places' shares forget a little of their past at each update (map
+  // errors repeat at every scan of a place, so its evidence is not
+  // independent from scan to scan): a steady difference in fit still
+  // decides, chance no longer adds up to a decision between look-alikes.
+  if (nc > 1) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < nc; ++k) top = std::max(top, std::log(std::max(components_[k].share, 1e-300)));
+    for (std::size_t k = 0; k < nc; ++k)
+      log_share[k] -= options_.convergence.share_forgetting * (std::log(std::max(components_[k].share, 1e-300)) - top);
+  }
   // A new rival starts from the cloud's particles near its place, often off
   // it: its share stands still for its first few updates while they settle.
+  // Once settled it starts even with the cloud: its share so far measured
+  // how well the cloud's particles had landed there, not how well the place
+  // explains the scans; from now on only that counts.
   double settling = 0;
-  for (std::size_t k = 0; k < nc; ++k)
-    if (k > 0 && components_[k].age++ < options_.convergence.updates) {
+  for (std::size_t k = 1; k < nc; ++k) {
+    const int age = components_[k].age++;
+    if (age < options_.convergence.updates) {
       settling += components_[k].share;
       log_share[k] = -std::numeric_limits<double>::infinity();
+    } else if (age == options_.convergence.updates) {
+      log_share[k] += std::log(std::max(components_[0].share, 1e-300)) - std::log(std::max(components_[k].share, 1e-300));
     }
+  }
   const auto shares = normalised(log_share);
   for (std::size_t k = 0; k < nc; ++k)
     if (std::isfinite(log_share[k])) components_[k].share = shares[k] * (1 - settling);
@@ -290,6 +311,7 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     if (!distinct(places[k].cluster->mean, top.mean)) continue;
     e.second = places[k].cluster->mean;
     e.second_weight = places[k].weight;
+    e.second_quality = places[k].cluster->quality;
     e.ambiguous = e.second_weight >= co.ambiguous_weight;
     break;
   }
@@ -379,7 +401,12 @@ void Localizer::spawn_rivals(const std::vector<Cluster>& clusters, const std::ve
   for (std::size_t k = 1; k < clusters.size(); ++k) {
     if (static_cast<int>(components_.size()) - 1 >= c.max_rivals) return;
     const Cluster& cl = clusters[k];
-    if (components_[0].share * cl.weight < c.rival_spawn_share) break;  // heaviest first
+    // A place's weight this early says more about where the scattered
+    // particles happened to land than about the place: one whose best
+    // particle fits nearly as well as the main place's splits off too.
+    if (components_[0].share * cl.weight < c.rival_spawn_share &&
+        cl.best_quality < clusters.front().best_quality - c.rival_fit_margin)
+      continue;
     bool known = false;
     for (std::size_t j = 1; j < components_.size(); ++j) known = known || !distinct(components_[j].summary.mean, cl.mean);
     if (known) continue;

@@ -22,6 +22,7 @@ struct Estimate {
   std::size_t clusters = 0;
   mrpt::poses::CPose2D second;  ///< the next heaviest place (cluster or rival), if any
   double second_weight = 0;     ///< its share of the weight
+  double second_quality = 0;    ///< how well the scan fits the map there (0..1)
   std::size_t rivals = 0;       ///< places followed on their own besides the main cloud
   bool converged = false;
   /// The next heaviest place holds at least ConvergenceOptions::ambiguous_weight.

@@ -8,7 +8,7 @@ namespace slam::localization {
 /// counted over bins of the pose space, within [min_particles, max_particles].
 struct KldOptions {
   int min_particles = 500;
-  int max_particles = 50000;  ///< the ceiling
+  int max_particles = 100000;  ///< the ceiling
   double epsilon = 0.02;
   double delta = 0.01;
   double bin_xy = 0.25;   ///< m
@@ -45,12 +45,17 @@ struct ConvergenceOptions {
   /// (a mixture particle filter, Vermaak et al. 2003): chance cannot make
   /// the filter drop one of two places that fit alike, only the scans can.
   /// A component whose share of the belief falls below rival_min_share ends.
-  /// Places with at least rival_spawn_share of the belief split off while
-  /// the search goes on (at most max_rivals at a time).
+  /// Places with at least rival_spawn_share of the belief, or whose best
+  /// particle fits within rival_fit_margin of the main place's best, split
+  /// off while the search goes on (at most max_rivals at a time).
   int rival_particles = 300;
   int max_rivals = 8;
   double rival_spawn_share = 0.02;
+  double rival_fit_margin = 0.3;
   double rival_min_share = 1e-3;
+  /// Per update, the log-shares of the places move this part of the way
+  /// back towards even (a memory of about 1 / share_forgetting updates).
+  double share_forgetting = 0.05;
 };
 
 /// Monte-Carlo localization on a known map.
@@ -65,7 +70,9 @@ struct LocalizerOptions {
   /// scattered particles otherwise keeps one of them and with it one of two
   /// equally good places; several scans then decide, as they should.
   double min_ess_share = 0.05;
-  int global_particles = 30000;   ///< global localization: particles spread over the free space
+  /// Global localization: particles spread over the free space. Dense
+  /// enough that each of two look-alike places gets particles that fit it.
+  int global_particles = 100000;
   int tracking_particles = 2000;  ///< tracking from a given pose
   KldOptions kld;
   RecoveryOptions recovery;

@@ -1,0 +1,247 @@
+#!/usr/bin/env python3
+"""Localization on a saved map, end to end on simulated worlds, against the ground truth.
+
+One invocation: slam_sim makes the runs, slam_app maps the first run of each world
+(config/demo.ini, SLAM), then localizes other runs on that map (config/localize.ini):
+  hallway   a second run on another path, with no start pose (global localization)
+  tracking  the same run from its true start pose (localize.initial)
+  kidnap    a third run whose robot is picked up and put down 9 m away (slam_sim teleport)
+  symmetric a world that looks the same after a half turn: the run must be reported ambiguous
+Each localization's trajectory is compared with the truth in the map's frame (the SE(2)
+transform between the world and the map comes from the mapping run's alignment, so the
+localization is not re-aligned). Speed is given in seconds, as x real time, and as a ratio
+to the SLAM run of the same world in the same invocation.
+
+  python3 tools/bench_localize/bench_localize.py [--build build] [--out /tmp/bench_localize]
+Writes OUT/results.json and prints a Markdown table.
+"""
+import argparse, bisect, json, math, os, subprocess, sys, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SIM_MOUNT = ["--set", "robot.lidar_x=0.30", "--set", "robot.lidar_z=0.51"]
+
+# Runs: (name, world ini, slam_sim --set overrides).
+HALL = os.path.join(ROOT, "config/sim/hallway.ini")
+SYM = os.path.join(ROOT, "config/sim/symmetric.ini")
+RUNS = {
+    "hall_map": (HALL, []),
+    "hall_b": (HALL, ["world.seed=21", "motion.waypoints=28.75 12.75  1.25 12.75  1.25 1.25  20 1.25",
+                      "motion.closed=false"]),
+    "hall_kidnap": (HALL, ["world.seed=22", "motion.waypoints=3 1.25  20 1.25  15 12.75  1.25 12.75  1.25 5",
+                           "motion.closed=false", "motion.teleport=1 28.75 12.75 180"]),
+    "sym_map": (SYM, []),
+    "sym_b": (SYM, ["world.seed=32", "motion.waypoints=18.5 6  18.5 10.5  1.5 10.5  1.5 1.5  10 1.5"]),
+}
+
+
+def sh(cmd, log):
+    t = time.time()
+    with open(log, "w") as f:
+        rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT)
+    if rc != 0:
+        sys.exit(f"bench_localize: {' '.join(cmd)} failed ({rc}); see {log}")
+    return time.time() - t
+
+
+def read_tum(path):
+    out = []
+    for line in open(path):
+        if line.startswith("#") or not line.strip():
+            continue
+        t, x, y, _z, qx, qy, qz, qw = map(float, line.split()[:8])
+        out.append((t, x, y, 2 * math.atan2(qz, qw)))
+    return out
+
+
+def compose(a, b):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+def inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+def wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class Truth:
+    """The true body poses in the map's frame, looked up by stamp (nearest within 1 ms)."""
+
+    def __init__(self, path, world_to_map):
+        self.poses = [(t,) + compose(world_to_map, (x, y, th)) for t, x, y, th in read_tum(path)]
+        self.stamps = [p[0] for p in self.poses]
+
+    def at(self, t):
+        i = bisect.bisect_left(self.stamps, t)
+        best = min((j for j in (i - 1, i) if 0 <= j < len(self.stamps)), key=lambda j: abs(self.stamps[j] - t))
+        return self.poses[best][1:] if abs(self.stamps[best] - t) < 1e-3 else None
+
+
+def errors(est, truth, t_from=-1e18, t_to=1e18):
+    """(stamp, position error m, heading error deg, true travel m) for each pose in [t_from, t_to]."""
+    out, travel, prev = [], 0.0, None
+    for t, x, y, th in est:
+        g = truth.at(t)
+        if g is None:
+            continue
+        if prev is not None:
+            travel += math.hypot(g[0] - prev[0], g[1] - prev[1])
+        prev = g
+        if t_from <= t <= t_to:
+            out.append((t, math.hypot(x - g[0], y - g[1]), abs(math.degrees(wrap(th - g[2]))), travel))
+    return out
+
+
+def stats(errs):
+    if not errs:
+        return None
+    e = sorted(x[1] for x in errs)
+    return {"n": len(e), "mean_m": sum(e) / len(e), "rmse_m": math.sqrt(sum(x * x for x in e) / len(e)),
+            "median_m": e[len(e) // 2], "max_m": e[-1],
+            "mean_deg": sum(x[2] for x in errs) / len(errs)}
+
+
+def localize(app, name, map_path, data, out, extra):
+    cmd = [app, "--ini", os.path.join(ROOT, "config/localize.ini"), "--set", "localize.map=" + map_path,
+           "--set", "input.path=" + data, "--out", out, "--quiet"] + SIM_MOUNT + extra
+    wall = sh(cmd, out + ".log")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    return cmd, wall, summary
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default="/tmp/bench_localize")
+    ap.add_argument("--good", type=float, default=0.10, help="recovered: position error below this (m) from then on")
+    a = ap.parse_args()
+    sim = os.path.join(a.build, "tools/slam_sim/slam_sim")
+    app = os.path.join(a.build, "apps/slam_app/slam_app")
+    ev = os.path.join(a.build, "tools/slam_eval/slam_eval")
+    os.makedirs(a.out, exist_ok=True)
+    d = lambda *p: os.path.join(a.out, *p)
+
+    for name, (ini, sets) in RUNS.items():
+        cmd = [sim, "--ini", ini, "--set", "kinect.enabled=false", "--out", d("data", name)]
+        for s in sets:
+            cmd += ["--set", s]
+        sh(cmd, d(name + ".sim.log"))
+
+    results = {}
+    frames = {}
+    for world in ("hall", "sym"):
+        out = d("map_" + world)
+        cmd = [app, "--ini", os.path.join(ROOT, "config/demo.ini"), "--set", "input.path=" + d("data", world + "_map"),
+               "--set", "input.use_camera=false", "--out", out, "--quiet"]
+        wall = sh(cmd, out + ".log")
+        sh([ev, "--estimate", out + "/trajectory.tum", "--ground-truth", d("data", world + "_map", "ground_truth",
+            "trajectory.tum"), "--json", out + "/eval.json"], out + ".eval.log")
+        e = json.load(open(out + "/eval.json"))["ate"]
+        al = e["alignment"]
+        frames[world] = inverse((al["x"], al["y"], math.radians(al["yaw_deg"])))  # world -> map
+        s = json.load(open(out + "/summary.json"))
+        results["slam_" + world] = {"command": " ".join(cmd), "wall_s": wall, "data_s": s.get("data_s"),
+                                    "peak_rss_mib": s.get("peak_rss_mib"), "ate_aligned_m": e["aligned_m"]["rmse"]}
+
+    def truth(run, world):
+        return Truth(d("data", run, "ground_truth", "trajectory.tum"), frames[world])
+
+    def record(key, cmd, wall, s, extra=None):
+        loc = s["localization"]
+        r = {"command": " ".join(cmd), "wall_s": wall, "peak_rss_mib": s.get("peak_rss_mib"),
+             "localize_s": loc["seconds"], "data_s": loc["data_s"], "x_real_time_localize": loc["x_real_time"],
+             "x_real_time_wall": loc["data_s"] / wall, "converged": loc["converged"],
+             "convergence": loc["convergence"], "final_ambiguous": loc["final"]["ambiguous"],
+             "lost": loc["lost"], "recoveries": loc.get("recoveries"), "warnings": s.get("warnings", [])}
+        r.update(extra or {})
+        results[key] = r
+        return r
+
+    # Global localization on the hallway map, then tracking from the true start.
+    tb = truth("hall_b", "hall")
+    cmd, wall, s = localize(app, "global", d("map_hall", "map.gridmap"), d("data", "hall_b"), d("loc_global"), [])
+    loc = s["localization"]
+    online = read_tum(d("loc_global", "trajectory_online.tum"))
+    t_conv = online[0][0] + loc["convergence"]["time_s"] if loc["converged"] else 1e18
+    full = read_tum(d("loc_global", "trajectory.tum"))
+    conv_errs = errors(online, tb)
+    at_conv = [e for e in conv_errs if e[0] >= t_conv]
+    record("global", cmd, wall, s, {
+        "error_at_convergence_m": at_conv[0][1] if at_conv else None,
+        "true_travel_to_convergence_m": at_conv[0][3] if at_conv else None,
+        "after_convergence_online": stats(errors(online, tb, t_conv)),
+        "trajectory_all": stats(errors(full, tb))})
+
+    start = tb.poses[0][1:]
+    init = "localize.initial=%.4f,%.4f,%.4f" % start
+    cmd, wall, s = localize(app, "tracking", d("map_hall", "map.gridmap"), d("data", "hall_b"), d("loc_tracking"),
+                            ["--set", init])
+    record("tracking", cmd, wall, s, {"trajectory_all": stats(errors(read_tum(d("loc_tracking", "trajectory.tum")), tb))})
+
+    # The kidnapped robot.
+    tk = truth("hall_kidnap", "hall")
+    world = json.load(open(d("data", "hall_kidnap", "ground_truth", "world.json")))
+    t_jump = world["teleports"][0]["stamp"]
+    cmd, wall, s = localize(app, "kidnap", d("map_hall", "map.gridmap"), d("data", "hall_kidnap"), d("loc_kidnap"), [])
+    errs = errors(read_tum(d("loc_kidnap", "trajectory_online.tum")), tk)
+    after = [e for e in errs if e[0] > t_jump]
+    # Recovered at the first pose after the jump from which the error stays below --good.
+    k = len(after)
+    while k > 0 and after[k - 1][1] < a.good:
+        k -= 1
+    rec = after[k] if k < len(after) else None
+    jump_travel = next((e[3] for e in errs if e[0] > t_jump), None)
+    record("kidnap", cmd, wall, s, {
+        "teleport_stamp": t_jump,
+        "recovered": rec is not None,
+        "recovery_m": rec[3] - jump_travel if rec else None,
+        "recovery_s": rec[0] - t_jump if rec else None,
+        "after_recovery_online": stats([e for e in after if rec and e[0] >= rec[0]])})
+
+    # The symmetric world: ambiguity must be reported, with the truth among the places.
+    ts = truth("sym_b", "sym")
+    cmd, wall, s = localize(app, "symmetric", d("map_sym", "map.gridmap"), d("data", "sym_b"), d("loc_symmetric"), [])
+    loc = s["localization"]
+    fin = loc["final"]
+    g = ts.poses[-1][1:]
+    places = [fin["pose"]] + ([fin["second"]] if "second" in fin else [])
+    record("symmetric", cmd, wall, s, {
+        "ambiguity_warned": any(w.startswith("ambiguous") for w in s.get("warnings", [])),
+        "truth_to_nearest_place_m": min(math.hypot(p[0] - g[0], p[1] - g[1]) for p in places)})
+
+    for k in ("global", "tracking", "kidnap"):
+        results[k]["speed_vs_slam"] = results["slam_hall"]["wall_s"] / results[k]["wall_s"]
+    results["symmetric"]["speed_vs_slam"] = results["slam_sym"]["wall_s"] / results["symmetric"]["wall_s"]
+    json.dump(results, open(d("results.json"), "w"), indent=1)
+
+    f = lambda v, p=3: "-" if v is None else (f"{v:.{p}f}" if isinstance(v, float) else str(v))
+    print("| run | wall s | x real time (wall) | vs SLAM wall | peak RSS MiB | result |")
+    print("|---|---|---|---|---|---|")
+    for k in ("slam_hall", "slam_sym"):
+        r = results[k]
+        print(f"| {k} (mapping) | {r['wall_s']:.1f} | {r['data_s'] / r['wall_s']:.0f} | 1 | {f(r['peak_rss_mib'], 0)} "
+              f"| ATE aligned {r['ate_aligned_m']:.4f} m |")
+    g, t, kd, sy = (results[k] for k in ("global", "tracking", "kidnap", "symmetric"))
+    ac = g["after_convergence_online"] or {}
+    print(f"| global | {g['wall_s']:.1f} | {g['x_real_time_wall']:.0f} | {g['speed_vs_slam']:.1f} | "
+          f"{f(g['peak_rss_mib'], 0)} | converged {g['converged']} after {f(g['convergence'].get('distance_m'), 2)} m "
+          f"(odometry) / {f(g['true_travel_to_convergence_m'], 2)} m (true), {f(g['convergence'].get('time_s'), 1)} s; "
+          f"error there {f(g['error_at_convergence_m'])} m; online after: mean {f(ac.get('mean_m'))} m, "
+          f"max {f(ac.get('max_m'))} m; trajectory.tum mean {f(g['trajectory_all']['mean_m'])} m |")
+    print(f"| tracking | {t['wall_s']:.1f} | {t['x_real_time_wall']:.0f} | {t['speed_vs_slam']:.1f} | "
+          f"{f(t['peak_rss_mib'], 0)} | trajectory.tum mean {f(t['trajectory_all']['mean_m'])} m, "
+          f"rmse {f(t['trajectory_all']['rmse_m'])} m, max {f(t['trajectory_all']['max_m'])} m |")
+    ar = kd["after_recovery_online"] or {}
+    print(f"| kidnap | {kd['wall_s']:.1f} | {kd['x_real_time_wall']:.0f} | {kd['speed_vs_slam']:.1f} | "
+          f"{f(kd['peak_rss_mib'], 0)} | recovered {kd['recovered']} {f(kd['recovery_m'], 2)} m / "
+          f"{f(kd['recovery_s'], 1)} s after the jump; then mean {f(ar.get('mean_m'))} m |")
+    print(f"| symmetric | {sy['wall_s']:.1f} | {sy['x_real_time_wall']:.0f} | {sy['speed_vs_slam']:.1f} | "
+          f"{f(sy['peak_rss_mib'], 0)} | ambiguous at the end {sy['final_ambiguous']}, warned {sy['ambiguity_warned']}; "
+          f"truth {f(sy['truth_to_nearest_place_m'])} m from the nearest reported place |")
+
+
+if __name__ == "__main__":
+    main()
