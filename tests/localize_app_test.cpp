@@ -254,6 +254,24 @@ TEST(LocalizeAppWorlds, MapMadeBySlamThenLocalizedOnAnotherRun) {
     err.push_back(std::hypot(tx + c * e.x() - s * e.y() - g.x(), ty + s * e.x() + c * e.y() - g.y()));
   ASSERT_GT(err.size(), 300u);
   EXPECT_LT(mean(err), 0.03);
+
+  // Continue the map with the second run ([slam] initial_map, start found by
+  // global localization): the new trajectory is in the old map's frame.
+  const std::string cont = slam::test::temp_dir("localize_continue");
+  ASSERT_EQ(slam::test::run(app + " --ini " + src + "/config/demo.ini --set input.path=" + other +
+                                " --set input.use_camera=false --set slam.initial_map=" + map_dir +
+                                "/map.gridmap --out " + cont,
+                            &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("(global localization)"), std::string::npos) << log;
+  EXPECT_NE(read_all(cont + "/summary.json").find("\"found_by\":\"global localization\""), std::string::npos);
+  err.clear();
+  for (const auto& [e, g] : pairs(cont + "/trajectory.tum", other + "/ground_truth/trajectory.tum", 0))
+    err.push_back(std::hypot(tx + c * e.x() - s * e.y() - g.x(), ty + s * e.x() + c * e.y() - g.y()));
+  ASSERT_GT(err.size(), 300u);
+  EXPECT_LT(mean(err), 0.05);
+  EXPECT_TRUE(fs::exists(cont + "/map.gridmap"));
 }
 
 TEST(LocalizeAppErrors, BadMapsAndPosesNameTheFileOrKey) {

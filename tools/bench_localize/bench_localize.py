@@ -143,7 +143,8 @@ def main():
         al = e["alignment"]
         frames[world] = inverse((al["x"], al["y"], math.radians(al["yaw_deg"])))  # world -> map
         s = json.load(open(out + "/summary.json"))
-        results["slam_" + world] = {"command": " ".join(cmd), "wall_s": wall, "data_s": s.get("data_s"),
+        tr = read_tum(out + "/trajectory.tum")
+        results["slam_" + world] = {"command": " ".join(cmd), "wall_s": wall, "data_s": tr[-1][0] - tr[0][0],
                                     "peak_rss_mib": s.get("peak_rss_mib"), "ate_aligned_m": e["aligned_m"]["rmse"]}
 
     def truth(run, world):
