@@ -88,7 +88,8 @@ def errors(est, truth, t_from=-1e18, t_to=1e18):
         if g is None:
             continue
         if prev is not None:
-            travel += math.hypot(g[0] - prev[0], g[1] - prev[1])
+            step = math.hypot(g[0] - prev[0], g[1] - prev[1])
+            travel += step if step < 0.5 else 0.0  # a teleport is no travel
         prev = g
         if t_from <= t <= t_to:
             out.append((t, math.hypot(x - g[0], y - g[1]), abs(math.degrees(wrap(th - g[2]))), travel))

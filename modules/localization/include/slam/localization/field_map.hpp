@@ -7,6 +7,7 @@
 
 #include "slam/io/occupancy_grid.hpp"
 #include "slam/localization/models.hpp"
+#include "slam/localization/options.hpp"
 #include "slam/scan_matching/likelihood_grid.hpp"
 #include "slam/scan_matching/point.hpp"
 
@@ -14,25 +15,6 @@ namespace slam::localization {
 
 /// The map as the filter reads it: a likelihood field of the occupied cells
 /// (scan_matching::LikelihoodGrid) and the free space a robot can stand in.
-struct FieldOptions {
-  double occupied_threshold = 0.65;  ///< p(occupied) above: an obstacle
-  double free_threshold = 0.35;      ///< p(occupied) below: seen free
-  double clearance = 0.15;           ///< m; free cells closer to an obstacle hold no particles
-  double sigma = 0.1;                ///< m; spread of an end point around the nearest obstacle
-  double z_hit = 0.9;                ///< weight of the field in a point's likelihood...
-  double z_rand = 0.1;               ///< ...and of a flat floor (points the map does not explain)
-  /// The scan counts as this many independent beams: log-likelihood = beams x
-  /// the mean per-point log-likelihood (neighbouring beams are correlated).
-  double beams = 20;
-  double point_spacing = 0.1;  ///< m; end points closer than this to a kept one are dropped...
-  int max_points = 120;        ///< ...and at most this many are used, evenly over the scan
-  double min_range = 0.1;      ///< m; shorter returns are not used
-  double max_range = 20.0;     ///< m; longer returns are not used (far points are noisy)
-  bool refine = true;          ///< a converged estimate is refined on the field (Gauss-Newton)
-  int refine_iterations = 8;
-  double refine_sigma = 0.3;   ///< std of (1 - field) per point in the refinement
-};
-
 class FieldMap : public FreeSpace {
  public:
   /// Throws std::invalid_argument for bad options, io::InputError (naming

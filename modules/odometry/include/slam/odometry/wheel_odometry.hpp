@@ -27,6 +27,18 @@ struct MotionStats {
   double first_clipped_t = 0;          ///< s, stamp of the first of those
 };
 
+/// OdometryOptions' ini keys ([odometry]), each with its one line of doc.
+template <class Keys>
+void declare_options(Keys& k, OdometryOptions& o) {
+  k.add("meters_per_tick", o.meters_per_tick, "Wheel travel per encoder tick.");
+  k.add("track_width", o.track_width, "Effective track width; gives the yaw rate from the wheels where the IMU has no samples.");
+  k.add("imu_cutoff_hz", o.imu_cutoff_hz, "Gyro low-pass cut-off (zero-phase); 0 disables. Also for a ROS bag's IMU.");
+  k.add("max_speed", o.max_speed,
+        "Fastest possible wheel speed (m/s). Faster encoder intervals (corrupt counts) keep the previous speeds, "
+        "faster odometry steps (CARMEN, rawlog, ROS bags) count as no motion; both are warned about, and more than "
+        "5 % of impossible encoder intervals is an error.");
+}
+
 /// Motion over one encoder interval (t - dt, t].
 struct MotionStep {
   double t = 0, dt = 0;
