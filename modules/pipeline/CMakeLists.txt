@@ -11,12 +11,14 @@ add_library(slam_pipeline
   src/slam_stage.cpp
   src/refine_stage.cpp
   src/texture_stage.cpp
+  src/localize_stage.cpp
+  src/initial_map.cpp
   src/pipeline.cpp
 )
 add_library(slam::pipeline ALIAS slam_pipeline)
 target_include_directories(slam_pipeline PUBLIC include)
 target_link_libraries(slam_pipeline
-  PUBLIC slam::config slam::io slam::odometry slam::rbpf_slam slam::pose_graph slam::texture
+  PUBLIC slam::config slam::io slam::odometry slam::rbpf_slam slam::pose_graph slam::texture slam::localization
   PRIVATE nlohmann_json::nlohmann_json)
 slam_warnings(slam_pipeline)
 

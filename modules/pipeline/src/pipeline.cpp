@@ -4,11 +4,15 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
+#include "initial_map.hpp"
+#include "localize_stage.hpp"
 #include "map_outputs.hpp"
 #include "refine_stage.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/format_detect.hpp"
 #include "slam/io/output_folder.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/pipeline/recording.hpp"
@@ -28,19 +32,51 @@ double peak_rss_mib() {
 /// The estimate through the stages, and what they report.
 struct Run {
   std::vector<odometry::TimedPose> estimate;
-  Json stages, slam, refine, texture;
+  Json stages, slam, refine, texture, localization;
   bool have_map = false;
   io::GeoRef map_geo;
   std::vector<std::uint8_t> map_cells;  ///< map.pgm's pixels (the texture paints only free cells)
 };
+
+void warn(const Config& c, Recording& rec, const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) {
+    if (!c.quiet) std::cerr << "warning: " << w << "\n";
+    rec.log.warnings.push_back(w);
+  }
+}
+
+/// Localization on a saved map ([localize] map) instead of SLAM.
+void localize_on_map(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
+  if (rec.log.scans.empty()) io::fail(rec.log.source, "no laser scans to localize");
+  auto loc = run_localize_stage(c.localize, c.motion_noise, c.slam.filter.map.resolution, rec.log,
+                                rec.dead_reckoning, ctx);
+  run.estimate = std::move(loc.trajectory);
+  run.stages["localize_s"] = loc.seconds;
+  warn(c, rec, loc.warnings);
+  run.localization = std::move(loc.summary);
+  run.have_map = true, run.map_geo = loc.map_geo;
+}
 
 /// The filter over the scans, then the pose graph and the map rebuilt on it.
 void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
   const auto& log = rec.log;
   run.estimate = rec.dead_reckoning;  // replaced by the stages that run
   const bool with_lidar = c.input.use_lidar && !log.scans.empty();
+  if (!c.localize.map.empty()) return localize_on_map(c, rec, ctx, run);
+  // [slam] initial_map: the filter continues a saved map, from where the log starts in it.
+  std::optional<InitialMap> initial;
+  if (c.slam.enabled && with_lidar && !c.slam.initial_map.empty()) {
+    std::vector<std::string> ws;
+    initial = load_initial_map(c.slam.initial_map, c.slam.initial_pose, c.slam.filter.map, c.localize, c.motion_noise,
+                               log, rec.dead_reckoning, ws);
+    warn(c, rec, ws);
+    run.stages["initial_map_s"] = initial->seconds;
+    if (!c.quiet)
+      std::cerr << "continuing " << c.slam.initial_map << " from " << initial->pose << " (" << initial->found_by
+                << ")\n";
+  }
   if (c.slam.enabled && with_lidar) {
-    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx);
+    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx, initial ? &*initial : nullptr);
     run.estimate = std::move(slam.trajectory);
     // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
     if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
@@ -48,10 +84,9 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     run.slam = std::move(slam.summary);
     run.have_map = true, run.map_geo = slam.map_geo, run.map_cells = std::move(slam.map_cells);
   } else if (c.slam.enabled) {
-    rec.log.warnings.push_back(std::string(c.input.use_lidar ? "the log has no lidar scans" : "[input] use_lidar = false") +
-                               ": no SLAM, the estimate is dead reckoning; not written: map.png, map.pgm, map.yaml, "
-                               "map.gridmap, trajectory_online.tum" +
-                               (c.slam.snapshot_every > 0 ? ", snapshots/" : ""));
+    warn(c, rec, {std::string(c.input.use_lidar ? "the log has no lidar scans" : "[input] use_lidar = false") +
+                  ": no SLAM, the estimate is dead reckoning; not written: map.png, map.pgm, map.yaml, "
+                  "map.gridmap, trajectory_online.tum" + (c.slam.snapshot_every > 0 ? ", snapshots/" : "")});
   }
   const bool one_pose_per_scan = run.estimate.size() == log.scans.size() && rec.dead_reckoning.size() == log.scans.size();
   const bool run_slam = c.slam.enabled && with_lidar;
@@ -59,13 +94,14 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     const char* why = !run_slam        ? "no SLAM stage"
                       : ctx.stopped() ? "interrupted"
                                       : "the odometry does not cover every scan";
-    rec.log.warnings.push_back(std::string("[refine] enabled but not run (") + why +
-                               "); not written: trajectory_filter.tum; the estimate is the " +
-                               (run_slam ? "filter's" : "dead reckoning"));
+    warn(c, rec, {std::string("[refine] enabled but not run (") + why +
+                  "); not written: trajectory_filter.tum; the estimate is the " +
+                  (run_slam ? "filter's" : "dead reckoning")});
   }
   if (!run_slam || !c.refine.enabled || ctx.stopped() || !one_pose_per_scan) return;
   io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
-  auto refined = run_refine_stage(c.refine, c.slam.filter, log, run.estimate, rec.dead_reckoning, ctx);
+  auto refined = run_refine_stage(c.refine, c.slam.filter, log, run.estimate, rec.dead_reckoning, ctx,
+                                  initial ? &initial->map : nullptr);
   run.estimate = std::move(refined.trajectory);
   run.stages["refine_s"] = refined.seconds;
   run.stages["refined_map_s"] = refined.map_seconds;
@@ -90,6 +126,7 @@ Json summary(const Config& c, const Recording& rec, const Run& run, bool interru
   if (!run.texture.is_null()) j["texture"] = run.texture;
   if (!run.slam.is_null()) j["slam"] = run.slam;
   if (!run.refine.is_null()) j["refine"] = run.refine;
+  if (!run.localization.is_null()) j["localization"] = run.localization;
   j["total_s"] = total_s;
   j["peak_rss_mib"] = peak_rss_mib();
   return j;
@@ -113,7 +150,17 @@ void Pipeline::run(const std::atomic<bool>* stop) {
 }
 
 void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop) {
-  const Config& c = config_;
+  Config c = config_;
+  if (c.input.format == "auto") {
+    c.input.format = io::detect_format(c.input.path);
+    if (c.input.format == "ece276a") c.input.dataset = io::detect_ece276a_dataset(c.input.path, c.input.dataset);
+  }
+  const bool localize = !c.localize.map.empty();
+  if (localize && !c.slam.initial_map.empty())
+    throw std::runtime_error("[localize] map and [slam] initial_map exclude each other: localize on a map, or continue it");
+  if ((localize || !c.slam.initial_map.empty()) && !c.input.use_lidar)
+    throw std::runtime_error(std::string(localize ? "[localize] map" : "[slam] initial_map") +
+                             " needs the lidar ([input] use_lidar = true)");
   const auto t_start = Clock::now();
   const RunContext ctx{output.staging(), c.quiet, stop};
   Recording rec = load_recording(c, stop);
@@ -123,15 +170,10 @@ void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop)
   Run run;
   run.stages["load_s"] = rec.load_seconds;
   run.stages["odometry_s"] = rec.odometry_seconds;
-  // Warnings go to stderr as they arise, and all of them into summary.json.
-  std::size_t printed = 0;
-  auto print_warnings = [&] {
-    for (; printed < rec.log.warnings.size(); ++printed)
-      if (!c.quiet) std::cerr << "warning: " << rec.log.warnings[printed] << "\n";
-  };
-  print_warnings();
+  // Warnings go to stderr as they arise (warn), and all of them into summary.json.
+  if (!c.quiet)
+    for (const auto& w : rec.log.warnings) std::cerr << "warning: " << w << "\n";
   estimate_trajectory(c, rec, ctx, run);
-  print_warnings();
 
   auto t0 = Clock::now();
   const std::string dir = ctx.dir + "/";
@@ -146,8 +188,7 @@ void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop)
                                      run.have_map ? &run.map_cells : nullptr, ctx);
     run.stages["texture_s"] = texture.seconds;
     run.texture = std::move(texture.summary);
-    rec.log.warnings.insert(rec.log.warnings.end(), texture.warnings.begin(), texture.warnings.end());
-    print_warnings();
+    warn(c, rec, texture.warnings);
   }
   const bool interrupted = ctx.stopped();
   io::write_text_file(dir + "summary.json", summary(c, rec, run, interrupted, seconds_since(t_start)).dump() + "\n");

@@ -36,7 +36,8 @@ std::vector<mrpt::poses::CPose2D> poses_of(const std::vector<odometry::TimedPose
 
 RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::RbpfOptions& mapping,
                                    const io::SensorLog& log, const std::vector<odometry::TimedPose>& estimate,
-                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run) {
+                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
+                                   const rbpf::GridMap* base_map) {
   if (estimate.size() != log.scans.size() || odometry.size() != log.scans.size())
     throw std::logic_error("refine: the estimate and the odometry must hold one pose per scan");
   std::vector<double> stamps;
@@ -51,7 +52,7 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::Rbpf
   r.summary = refine_summary(st);
   const auto t_map = Clock::now();
   const auto map = rbpf::map_from_trajectory(log.scans, refined, mapping.map, mapping.match, mapping.update_distance,
-                                             mapping.update_angle);
+                                             mapping.update_angle, base_map);
   r.map_geo = write_map_outputs(run.dir, map, odometry, r.trajectory, &r.map_cells);
   r.map_seconds = seconds_since(t_map);
   return r;

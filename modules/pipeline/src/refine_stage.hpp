@@ -7,6 +7,10 @@
 #include "slam/pipeline/stage_options.hpp"
 #include "stage.hpp"
 
+namespace slam::rbpf {
+class GridMap;
+}
+
 namespace slam::pipeline {
 
 struct RefineStageResult {
@@ -21,9 +25,10 @@ struct RefineStageResult {
 /// pose graph, the odometry predicting and pulling the matches; then, since
 /// a map belongs to its trajectory, rebuilds the map on the refined one (the
 /// scans the filter would insert, with its map options) and writes it
-/// (write_map_outputs).
+/// (write_map_outputs); on `base_map` when the filter continued a saved one.
 RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::RbpfOptions& mapping,
                                    const io::SensorLog& log, const std::vector<odometry::TimedPose>& estimate,
-                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run);
+                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
+                                   const rbpf::GridMap* base_map = nullptr);
 
 }  // namespace slam::pipeline

@@ -22,8 +22,12 @@ struct SlamStageResult {
 /// odometry pose at scan i), stopping early when asked, and writes into the
 /// output folder the map (write_map_outputs), trajectory_online.tum and,
 /// when enabled, snapshots/. An error at a scan names the log and the scan.
+struct InitialMap;
+
+/// With `initial` (a saved map and the first scan's pose in it, [slam]
+/// initial_map), the filter continues that map in its frame.
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
-                               const RunContext& run);
+                               const RunContext& run, const InitialMap* initial = nullptr);
 
 }  // namespace slam::pipeline

@@ -57,7 +57,15 @@ namespace {
 /// the scenario needs.
 class Ini {
  public:
-  explicit Ini(const std::string& path) : ini_(config::IniFile::read(path)), path_(path) {}
+  Ini(const std::string& path, const std::vector<std::string>& overrides)
+      : ini_(config::IniFile::read(path)), path_(path) {
+    for (const auto& o : overrides) {
+      const auto dot = o.find('.'), eq = o.find('=');
+      if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2)
+        io::fail(path, "override '" + o + "': expected SECTION.KEY=VALUE");
+      ini_.set(o.substr(0, dot), o.substr(dot + 1, eq - dot - 1), o.substr(eq + 1));
+    }
+  }
   const std::string& path() const { return path_; }
 
   [[noreturn]] void bad(const std::string& sec, const std::string& key, const std::string& what) const {
@@ -282,8 +290,8 @@ std::string resolve(const std::string& ini_path, const std::string& p) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& ini_path, long long seed_override) {
-  Ini ini(ini_path);
+Scenario load_scenario(const std::string& ini_path, long long seed_override, const std::vector<std::string>& overrides) {
+  Ini ini(ini_path, overrides);
   Scenario sc;
   sc.ini_path = ini_path;
   sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());
@@ -348,6 +356,17 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override) {
     m.closed = ini.boolean("motion", "closed", m.closed);
     m.laps = ini.integer("motion", "laps", m.laps);
     if (m.laps < 1) ini.bad("motion", "laps", "must be at least 1");
+    const std::string tp = ini.str("motion", "teleport", "");
+    if (!tp.empty()) {
+      const auto v = ini.numbers("motion", "teleport", tp);
+      if (v.empty() || v.size() % 4) ini.bad("motion", "teleport", "expected groups of 'waypoint x y yaw_deg'");
+      const std::size_t reached = (wp.size() / 2 - 1 + (m.closed ? 1 : 0)) * static_cast<std::size_t>(m.laps);
+      for (std::size_t i = 0; i < v.size(); i += 4) {
+        if (v[i] < 1 || v[i] != std::floor(v[i]) || v[i] > static_cast<double>(reached))
+          ini.bad("motion", "teleport", "waypoint " + std::to_string(v[i]) + " is not one of 1.." + std::to_string(reached));
+        m.teleports.push_back({static_cast<int>(v[i]), {v[i + 1], v[i + 2]}, v[i + 3] * M_PI / 180});
+      }
+    }
   } else if (mode == "replay") {
     m.mode = MotionOptions::Mode::Replay;
     m.replay_encoders = resolve(ini_path, ini.str("motion", "encoders", ""));

@@ -6,7 +6,7 @@
 namespace slam::pipeline {
 
 struct InputOptions {
-  std::string format = "ece276a";
+  std::string format = "ece276a";  ///< ece276a | carmen | rawlog | rosbag | auto (by the path)
   std::string path;
   int dataset = 20;
   bool use_lidar = true, use_imu = true, use_camera = false;
@@ -15,7 +15,7 @@ struct InputOptions {
 
 template <class Keys>
 void declare_options(Keys& k, InputOptions& o) {
-  k.choice("format", o.format, {"ece276a", "carmen", "rawlog", "rosbag"}, "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz), an MRPT .rawlog, or a ROS bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3).");
+  k.choice("format", o.format, {"ece276a", "carmen", "rawlog", "rosbag", "auto"}, "Data format: an ECE276A folder, a CARMEN log (.clf/.log, optionally .gz), an MRPT .rawlog, or a ROS bag (ROS 1 .bag; ROS 2 sqlite3 bag folder, metadata.yaml or .db3); auto: told by the path (and an ECE276A folder's only Encoders<N>.npz sets the data set).");
   k.path("path", o.path, "ECE276A: folder with Encoders<N>.npz etc.; otherwise the log file. Relative to the ini file (relative to the working directory when given with --set).", true);
   k.add("dataset", o.dataset, "ECE276A data set number <N> in the file names.");
   k.add("use_lidar", o.use_lidar, "Read the lidar (false: dead reckoning only).");
