@@ -1,5 +1,6 @@
 # tools
 add_subdirectory(slam_eval)
 add_subdirectory(log2rawlog)
+add_subdirectory(carmen_drift)
 add_subdirectory(slam_sim)
 add_subdirectory(bench_texture)

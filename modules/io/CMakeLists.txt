@@ -11,6 +11,7 @@ add_library(slam_io
   src/tum.cpp
   src/map_image.cpp
   src/carmen.cpp
+  src/carmen_writer.cpp
   src/rawlog.cpp
 )
 add_library(slam::io ALIAS slam_io)
@@ -24,5 +25,5 @@ slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
 slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
-slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_carmen_test SOURCES src/carmen_test.cpp src/carmen_writer_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "slam/io/sensor_log.hpp"
 
@@ -45,5 +46,30 @@ SensorLog load_carmen(const CarmenOptions& options);
 /// is ignored); `name` stands for the file in messages. Exposed for tests
 /// and fuzzing.
 SensorLog parse_carmen_text(const std::string& text, const CarmenOptions& options, const std::string& name);
+
+/// How write_carmen lays out a log.
+struct CarmenWriteOptions {
+  /// ROBOTLASER1 lines (they carry their own start angle, resolution and
+  /// maximum range) instead of FLASER (n beams over a front field of view the
+  /// reader must be told, and the maximum range as one PARAM line).
+  bool robot_laser = false;
+  std::string hostname = "slam";
+  /// Written first, each as a '#' comment line.
+  std::vector<std::string> header;
+};
+
+/// Writes `log`'s scans (robot pose: scan_odometry, one per scan) and
+/// odometry reports as a CARMEN text log, atomically; gzip-compressed when
+/// `path` ends in ".gz". The two streams are merged by stamp, each keeping
+/// its own order (an odometry report first at equal stamps). Ranges are
+/// written as stored, to the millimetre, except an invalid beam inside
+/// (0, maxRange), which is written as 0 so load_carmen reads it as invalid
+/// too. Stamps keep microseconds. ROBOTLASER1 lines give the laser at the
+/// robot pose (+) the scan's sensorPose (x, y), start angle sensorPose yaw -
+/// aperture / 2, so load_carmen with laser_yaw 0 reads the same beam
+/// directions back. Throws InputError naming the file when it cannot be
+/// written, and std::invalid_argument when scan_odometry does not hold one
+/// pose per scan or a FLASER log mixes maximum ranges.
+void write_carmen(const std::string& path, const SensorLog& log, const CarmenWriteOptions& options = {});
 
 }  // namespace slam::io
