@@ -9,10 +9,15 @@ add_executable(slam_eval src/main.cpp)
 target_link_libraries(slam_eval PRIVATE slam_eval_lib)
 slam_warnings(slam_eval)
 
+add_executable(slam_relations src/relations_main.cpp)
+target_link_libraries(slam_relations PRIVATE slam_eval_lib)
+slam_warnings(slam_relations)
+
 slam_test(slam_eval_test
-  SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp
+  SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp src/relations_test.cpp
   LIBS slam_eval_lib slam::io)
 if(TARGET slam_eval_test)
-  add_dependencies(slam_eval_test slam_eval)
-  target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>")
+  add_dependencies(slam_eval_test slam_eval slam_relations)
+  target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>"
+                                                    SLAM_RELATIONS_EXE="$<TARGET_FILE:slam_relations>")
 endif()

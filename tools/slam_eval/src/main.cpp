@@ -31,7 +31,8 @@
 // std is the population standard deviation; figures are null when n == 0):
 //   estimate, estimate_poses, tolerance_s, frame: {x, y, yaw},
 //   relations: {file, total, evaluated, unmatched, translation_m, rotation_deg,
-//               translation_sq_m2, rotation_sq_deg2}             (stats each)
+//               translation_sq_m2, rotation_sq_deg2 (stats each),
+//               worst: [{line, t1, t2, translation_m, rotation_deg}] (up to 5, largest first)}
 //   ate:       {ground_truth, associated, unassociated,
 //               alignment: {x, y, yaw_deg}, aligned_m, unaligned_m,
 //               aligned_rot_deg, unaligned_rot_deg}              (stats each)
@@ -146,6 +147,7 @@ int main(int argc, char** argv) {
       report.has_relations = true;
       report.relations_path = relations;
       report.relations = slam::eval::evaluate_relations(est, rel, tolerance);
+      report.relation_list = rel;
       if (report.relations.evaluated == 0)
         problem += "no relation of " + relations + " matched an estimate stamp within " +
                    std::to_string(tolerance) + " s (wrong file pair, or stamps in other units?)\n";

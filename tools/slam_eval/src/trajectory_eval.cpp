@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
 
 namespace slam::eval {
@@ -88,6 +89,65 @@ std::vector<Relation> read_relations(const std::string& path) {
   std::ifstream in(path);
   if (!in) slam::io::fail(path, "file not found or unreadable");
   return parse_relations(in, path);
+}
+
+GeneratedRelations make_relations(const Trajectory2D& unsorted, const RelationOptions& o) {
+  const Trajectory2D t = sort_by_stamp(unsorted);
+  GeneratedRelations out;
+  const std::size_t n = t.size();
+  if (n < 2) return out;
+  std::vector<double> s(n, 0.0);  // path length up to each pose
+  for (std::size_t i = 1; i < n; ++i) s[i] = s[i - 1] + t[i].pose.distanceTo(t[i - 1].pose);
+  auto relation = [&](std::size_t a, std::size_t b) {
+    Relation r;
+    r.t1 = t[a].t, r.t2 = t[b].t;
+    r.delta = t[b].pose - t[a].pose;
+    return r;
+  };
+  // Distances compare with a little slack: sums of equal steps land a hair short.
+  constexpr double kSlack = 1e-9;
+  // Short-term.
+  double next = 0;
+  for (std::size_t i = 0, j = 0; i < n; ++i) {
+    if (s[i] < next - kSlack) continue;
+    next = s[i] + o.short_spacing_m;
+    j = std::max(j, i + 1);
+    while (j < n && s[j] - s[i] < o.short_distance_m - kSlack) ++j;
+    if (j < n && t[j].t - t[i].t <= o.short_max_s) out.short_term.push_back(relation(i, j));
+  }
+  // Revisits.
+  next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s[i] < next - kSlack) continue;
+    next = s[i] + o.revisit_spacing_m;
+    std::vector<std::pair<double, std::size_t>> visits;  // (distance, nearest pose) per visit
+    bool inside = false;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const bool near = t[j].t - t[i].t >= o.revisit_min_gap_s && t[j].pose.distanceTo(t[i].pose) <= o.revisit_radius_m;
+      if (near) {
+        const double d = t[j].pose.distanceTo(t[i].pose);
+        if (!inside) visits.emplace_back(d, j);
+        else if (d < visits.back().first) visits.back() = {d, j};
+      }
+      inside = near;
+    }
+    std::stable_sort(visits.begin(), visits.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (static_cast<int>(visits.size()) > o.revisit_max_per_start) visits.resize(std::max(0, o.revisit_max_per_start));
+    std::sort(visits.begin(), visits.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    for (const auto& v : visits) out.revisits.push_back(relation(i, v.second));
+  }
+  return out;
+}
+
+void write_relations(const std::string& path, const std::vector<Relation>& rel, const std::string& comment) {
+  std::string o = "# " + comment + "\n# timestamp1 timestamp2 x y z roll pitch yaw\n";
+  char line[256];
+  for (const auto& r : rel) {
+    std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f 0 0 0 %.6f\n", r.t1, r.t2, r.delta.x(), r.delta.y(),
+                  r.delta.phi());
+    o += line;
+  }
+  slam::io::write_text_file(path, o);
 }
 
 Stats compute_stats(std::vector<double> values) {
@@ -173,6 +233,9 @@ RelationResult evaluate_relations(const Trajectory2D& estimate, const std::vecto
   r.rot_deg = compute_stats(rot);
   r.trans_sq = compute_stats(tr2);
   r.rot_sq_deg = compute_stats(rot2);
+  r.worst = r.errors;
+  std::stable_sort(r.worst.begin(), r.worst.end(), [](const RelationError& a, const RelationError& b) { return a.trans > b.trans; });
+  if (r.worst.size() > RelationResult::kWorstRelations) r.worst.resize(RelationResult::kWorstRelations);
   return r;
 }
 
@@ -341,6 +404,15 @@ std::string format_summary(const Report& r) {
     o += "  rotation    |eps_r|   : " + pm(x.rot_deg, "deg") + "\n";
     o += "  translation eps_t^2   : " + pm(x.trans_sq, "m^2", "%.5f") + "\n";
     o += "  rotation    eps_r^2   : " + pm(x.rot_sq_deg, "deg^2") + "\n";
+    if (!x.worst.empty()) {
+      o += "  largest translation errors (t1 t2: m, deg):";
+      for (const auto& w : x.worst) {
+        if (w.index < r.relation_list.size())
+          o += " " + fmt("%.3f", r.relation_list[w.index].t1) + " " + fmt("%.3f", r.relation_list[w.index].t2) + ":";
+        o += " " + fmt("%.3f", w.trans) + ", " + fmt("%.2f", w.rot_deg) + ";";
+      }
+      o += "\n";
+    }
   }
   if (r.has_ground_truth) {
     const auto& a = r.ate;
@@ -388,7 +460,17 @@ std::string to_json(const Report& r) {
     o += "    \"translation_m\": " + stats_json(x.trans) + ",\n";
     o += "    \"rotation_deg\": " + stats_json(x.rot_deg) + ",\n";
     o += "    \"translation_sq_m2\": " + stats_json(x.trans_sq) + ",\n";
-    o += "    \"rotation_sq_deg2\": " + stats_json(x.rot_sq_deg) + "\n";
+    o += "    \"rotation_sq_deg2\": " + stats_json(x.rot_sq_deg) + ",\n";
+    o += "    \"worst\": [";
+    for (std::size_t k = 0; k < x.worst.size(); ++k) {
+      const auto& w = x.worst[k];
+      o += k ? ", " : "";
+      o += "{\"line\": " + std::to_string(w.index < r.relation_list.size() ? r.relation_list[w.index].line : 0);
+      if (w.index < r.relation_list.size())
+        o += ", \"t1\": " + fmt("%.6f", r.relation_list[w.index].t1) + ", \"t2\": " + fmt("%.6f", r.relation_list[w.index].t2);
+      o += ", \"translation_m\": " + num(w.trans) + ", \"rotation_deg\": " + num(w.rot_deg) + "}";
+    }
+    o += "]\n";
     o += "  }";
   }
   if (r.has_ground_truth) {

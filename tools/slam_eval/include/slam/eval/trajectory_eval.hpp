@@ -46,6 +46,30 @@ std::vector<Relation> parse_relations(std::istream& in, const std::string& name)
 /// Opens `path` (InputError naming it if unreadable) and parses it.
 std::vector<Relation> read_relations(const std::string& path);
 
+/// Relations drawn from a dense ground-truth (or reference) trajectory, so
+/// the relation metric applies to data that has no hand-made relations file.
+struct RelationOptions {
+  /// Short-term: a relation starts every `short_spacing_m` of travel and ends
+  /// at the first pose `short_distance_m` further along the path, if that
+  /// pose is reached within `short_max_s` (Kuemmerle's relations are mostly
+  /// such pairs of nearby scans).
+  double short_spacing_m = 1.0, short_distance_m = 1.0, short_max_s = 60.0;
+  /// Revisits: from a pose every `revisit_spacing_m` of travel, to each later
+  /// visit of the same place: poses at least `revisit_min_gap_s` later and
+  /// within `revisit_radius_m`; per visit (a run of consecutive such poses)
+  /// the nearest one. These measure global consistency (loop closure).
+  double revisit_spacing_m = 2.0, revisit_min_gap_s = 120.0, revisit_radius_m = 1.0;
+  /// At most this many revisit relations per start pose (nearest visits first).
+  int revisit_max_per_start = 4;
+};
+struct GeneratedRelations {
+  std::vector<Relation> short_term, revisits;
+};
+/// Both kinds of relation from `truth` (sorted by stamp first). Deterministic.
+GeneratedRelations make_relations(const Trajectory2D& truth, const RelationOptions& options = {});
+/// Writes relations in the relations-file format (stamps to the microsecond), atomically.
+void write_relations(const std::string& path, const std::vector<Relation>& relations, const std::string& comment);
+
 /// Summary statistics of a set of non-negative errors. With n == 0 every
 /// figure is NaN (and is written as null to JSON).
 struct Stats {
@@ -79,6 +103,9 @@ struct RelationResult {
   Stats rot_sq_deg;           ///< squared rotation error, deg^2
   std::vector<RelationError> errors;      ///< one per evaluated relation, file order
   std::vector<std::size_t> unmatched_index;  ///< indices of unmatched relations
+  /// Up to kWorstRelations evaluated relations, largest translation error first.
+  std::vector<RelationError> worst;
+  static constexpr std::size_t kWorstRelations = 5;
 };
 
 /// Kuemmerle et al.'s relation metric. For each relation (t1, t2, d_ref):
@@ -139,6 +166,7 @@ struct Report {
   bool has_relations = false;
   std::string relations_path;
   RelationResult relations;
+  std::vector<Relation> relation_list;  ///< the file's relations (for the worst ones' stamps)
   bool has_ground_truth = false;
   std::string ground_truth_path;
   AteResult ate;
