@@ -17,7 +17,7 @@ target_link_libraries(slam_sim PRIVATE slam_sim_lib)
 slam_warnings(slam_sim)
 
 slam_test(slam_sim_test
-  SOURCES src/raycast_test.cpp src/sensors_test.cpp src/simulator_test.cpp
+  SOURCES src/raycast_test.cpp src/sensors_test.cpp src/simulator_test.cpp src/carmen_output_test.cpp
   LIBS slam_sim_lib slam::io)
 if(TARGET slam_sim_test)
   target_compile_definitions(slam_sim_test PRIVATE SLAM_SIM_EXE="$<TARGET_FILE:slam_sim>")

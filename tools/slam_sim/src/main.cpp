@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "slam/io/error.hpp"
 #include "slam/sim/simulator.hpp"
@@ -15,8 +16,10 @@ namespace {
 
 void usage(std::FILE* f) {
   std::fprintf(f,
-               "usage: slam_sim --ini config/sim/<world>.ini --out DIR [--seed N] [--threads N] [--quiet]\n"
+               "usage: slam_sim --ini config/sim/<world>.ini --out DIR [--seed N] [--set SECTION.KEY=VALUE]...\n"
+               "                [--threads N] [--quiet]\n"
                "  --ini FILE    world and scenario (MRPT ini dialect; see config/sim/*.ini)\n"
+               "  --set S.K=V   replaces (or adds) key K of section [S] (repeatable), e.g. lidar.beams=1081\n"
                "  --out DIR     output folder (created; files of an earlier run are replaced)\n"
                "  --seed N      overrides [world] seed (all noise streams derive from it)\n"
                "  --threads N   worker threads (default: all cores)\n"
@@ -28,6 +31,7 @@ void usage(std::FILE* f) {
 int main(int argc, char** argv) {
   std::string ini, out;
   long long seed = -1;
+  std::vector<std::string> overrides;
   int threads = 0;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -51,6 +55,7 @@ int main(int argc, char** argv) {
     if (a == "--ini") ini = value();
     else if (a == "--out") out = value();
     else if (a == "--seed") seed = integer(value(), 0);
+    else if (a == "--set") overrides.push_back(value());
     else if (a == "--threads") threads = static_cast<int>(integer(value(), 1));
     else if (a == "--quiet") quiet = true;
     else if (a == "-h" || a == "--help") {
@@ -70,7 +75,7 @@ int main(int argc, char** argv) {
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   try {
-    const auto scenario = slam::sim::load_scenario(ini, seed);
+    const auto scenario = slam::sim::load_scenario(ini, seed, overrides);
     slam::sim::SimOptions o;
     o.threads = threads;
     if (tty) {

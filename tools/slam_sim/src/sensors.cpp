@@ -130,10 +130,10 @@ LidarData simulate_lidar(const Scene& scene, const TrueMotion& motion, const Lid
   LidarData d;
   d.t = make_stamps(o.clock, motion.duration(), clock_rng);
   const std::size_t k = d.t.size();
-  d.ranges.assign(static_cast<std::size_t>(kLidarBeams) * k, 0.0f);
-  std::vector<V3> dirs(kLidarBeams);
-  for (int b = 0; b < kLidarBeams; ++b) {
-    const double a = kLidarAngleMin + b * kLidarIncrement;
+  d.ranges.assign(static_cast<std::size_t>(o.beams) * k, 0.0f);
+  std::vector<V3> dirs(o.beams);
+  for (int b = 0; b < o.beams; ++b) {
+    const double a = o.angle_min + b * o.increment;
     dirs[b] = {std::cos(a), std::sin(a), 0};
   }
   const std::uint64_t base = stream_seed(seed, "lidar");
@@ -144,7 +144,7 @@ LidarData simulate_lidar(const Scene& scene, const TrueMotion& motion, const Lid
     std::uniform_real_distribution<double> U(0, 1);
     std::normal_distribution<double> N(0, 1);
     const Rigid pose = to_rigid(lidar_pose(motion, robot, d.t[j]));
-    for (int b = 0; b < kLidarBeams; ++b) {
+    for (int b = 0; b < o.beams; ++b) {
       const double u = U(rng), n = N(rng);
       const Hit hit = scene.cast(pose.t, pose.rotate(dirs[b]), o.range_max);
       double r;

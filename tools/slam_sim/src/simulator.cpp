@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "slam/io/atomic_file.hpp"
+#include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/npz.hpp"
@@ -22,6 +23,7 @@
 #include "slam/sim/raycast.hpp"
 #include "slam/sim/sensors.hpp"
 #include "slam/sim/trajectory.hpp"
+#include "slam/odometry/wheel_odometry.hpp"
 
 namespace slam::sim {
 namespace fs = std::filesystem;
@@ -52,17 +54,20 @@ double segment_distance(V2 p, V2 a, V2 b) {
   return norm(p - (a + s * e));
 }
 
+/// Signed distance from p to a box's outline (negative inside).
+double box_distance(const Box& b, V2 p) {
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const V2 q = p - b.center;
+  const double u = std::abs(c * q.x + s * q.y) - b.size.x / 2, v = std::abs(-s * q.x + c * q.y) - b.size.y / 2;
+  return std::hypot(std::max(u, 0.0), std::max(v, 0.0)) + std::min(std::max(u, v), 0.0);
+}
+
 /// Distance from p to the nearest wall or obstacle outline.
 double clearance(const World& w, V2 p) {
   double d = std::numeric_limits<double>::infinity();
   for (const auto& s : w.walls) d = std::min(d, segment_distance(p, s.a, s.b));
   for (const auto& c : w.cylinders) d = std::min(d, norm(p - c.center) - c.radius);
-  for (const auto& b : w.boxes) {
-    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-    const V2 q = p - b.center;
-    const double u = std::abs(c * q.x + s * q.y) - b.size.x / 2, v = std::abs(-s * q.x + c * q.y) - b.size.y / 2;
-    d = std::min(d, std::hypot(std::max(u, 0.0), std::max(v, 0.0)) + std::min(std::max(u, v), 0.0));
-  }
+  for (const auto& b : w.boxes) d = std::min(d, box_distance(b, p));
   return d;
 }
 
@@ -74,13 +79,28 @@ std::vector<std::uint8_t> occupancy(const World& w, V2 start, int& width, int& h
   height = std::max(1, static_cast<int>(std::ceil((w.hi.y - w.lo.y) / res)));
   std::vector<std::uint8_t> occ(static_cast<std::size_t>(width) * height, 0);  // rows from lo.y up; 1 = occupied
   auto cell = [&](int c, int r) -> std::uint8_t& { return occ[static_cast<std::size_t>(r) * width + c]; };
-  for (int r = 0; r < height; ++r) {
-    for (int c = 0; c < width; ++c) {
-      const V2 p{w.lo.x + (c + 0.5) * res, w.lo.y + (r + 0.5) * res};
-      // A cell is occupied when the surface passes within half a cell (the cell's inscribed disc,
-      // widened to its corners so thin walls never leave gaps).
-      if (clearance(w, p) <= res * 0.7072) cell(c, r) = 1;
-    }
+  // A cell is occupied when a surface passes within half a cell (the cell's inscribed disc,
+  // widened to its corners so thin walls never leave gaps): the same as clearance() <= thr,
+  // tested primitive by primitive over the cells near it (large worlds have thousands).
+  const double thr = res * 0.7072;
+  auto mark = [&](V2 lo, V2 hi, const std::function<double(V2)>& distance) {
+    const int c0 = std::max(0, static_cast<int>(std::floor((lo.x - thr - w.lo.x) / res - 0.5)));
+    const int c1 = std::min(width - 1, static_cast<int>(std::ceil((hi.x + thr - w.lo.x) / res - 0.5)));
+    const int r0 = std::max(0, static_cast<int>(std::floor((lo.y - thr - w.lo.y) / res - 0.5)));
+    const int r1 = std::min(height - 1, static_cast<int>(std::ceil((hi.y + thr - w.lo.y) / res - 0.5)));
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c)
+        if (!cell(c, r) && distance({w.lo.x + (c + 0.5) * res, w.lo.y + (r + 0.5) * res}) <= thr) cell(c, r) = 1;
+  };
+  for (const auto& s : w.walls)
+    mark({std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y)}, {std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y)},
+         [&](V2 p) { return segment_distance(p, s.a, s.b); });
+  for (const auto& cy : w.cylinders)
+    mark(cy.center - V2{cy.radius, cy.radius}, cy.center + V2{cy.radius, cy.radius},
+         [&](V2 p) { return norm(p - cy.center) - cy.radius; });
+  for (const auto& b : w.boxes) {
+    const double h = 0.5 * std::hypot(b.size.x, b.size.y);
+    mark(b.center - V2{h, h}, b.center + V2{h, h}, [&](V2 p) { return box_distance(b, p); });
   }
   std::vector<std::uint8_t> out(occ.size(), 205);
   const int c0 = static_cast<int>((start.x - w.lo.x) / res), r0 = static_cast<int>((start.y - w.lo.y) / res);
@@ -143,7 +163,8 @@ std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderDat
   const auto& k = r.kinect;
   std::ostringstream j;
   j << "{\n";
-  j << "  \"generator\": \"slam_sim\",\n  \"name\": \"" << sc.name << "\",\n  \"seed\": " << sc.seed
+  j << "  \"generator\": \"slam_sim\",\n  \"format\": \""
+    << (sc.output.format == OutputOptions::Format::Carmen ? "carmen" : "ece276a") << "\",\n  \"name\": \"" << sc.name << "\",\n  \"seed\": " << sc.seed
     << ",\n  \"dataset\": " << sc.dataset << ",\n  \"start_time\": " << num(sc.start_time)
     << ",\n  \"duration\": " << num(s.duration) << ",\n  \"path_length\": " << num(s.path_length) << ",\n";
   j << "  \"frames\": \"world: x-y floor plane, z up; body: x forward, y left, z up, origin on the floor between "
@@ -159,8 +180,8 @@ std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderDat
     << "], \"accel_noise_g\": " << num(sc.imu.accel_noise) << ", \"accel_bias_g\": [" << num(imu.accel_bias[0]) << ", "
     << num(imu.accel_bias[1]) << ", " << num(imu.accel_bias[2]) << "], \"samples\": " << s.imu << "},\n";
   j << "  \"lidar\": {\"x\": " << num(r.lidar_x) << ", \"y\": " << num(r.lidar_y) << ", \"z\": " << num(r.lidar_z)
-    << ", \"roll\": 0, \"pitch\": 0, \"yaw\": 0, \"rate\": " << num(sc.lidar.clock.rate) << ", \"beams\": " << kLidarBeams
-    << ", \"angle_min\": " << num(kLidarAngleMin) << ", \"angle_increment\": " << num(kLidarIncrement)
+    << ", \"roll\": 0, \"pitch\": 0, \"yaw\": 0, \"rate\": " << num(sc.lidar.clock.rate) << ", \"beams\": " << sc.lidar.beams
+    << ", \"angle_min\": " << num(sc.lidar.angle_min) << ", \"angle_increment\": " << num(sc.lidar.increment)
     << ", \"range_min\": " << num(sc.lidar.range_min) << ", \"range_max\": " << num(sc.lidar.range_max)
     << ", \"range_noise\": " << num(sc.lidar.range_noise) << ", \"dropout\": " << num(sc.lidar.dropout)
     << ", \"dropout_value\": 0, \"no_return_value\": " << num(sc.lidar.range_max)
@@ -184,6 +205,69 @@ std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderDat
   }
   j << "],\n  \"min_clearance\": " << num(s.min_clearance) << "\n}\n";
   return j.str();
+}
+
+/// The run as a CARMEN log: ODOM lines at the encoder stamps (the encoders'
+/// dead reckoning, the drift a real platform books), ROBOTLASER1 lines at the
+/// lidar stamps carrying the odometry pose interpolated there.
+void write_carmen_log(const std::string& path, const Scenario& sc, const EncoderData& enc, const ImuData& imu,
+                      const LidarData& lidar) {
+  const double t0 = sc.start_time;
+  io::SensorLog in;
+  const std::size_t n = enc.t.size();
+  for (std::size_t i = 0; i < n; ++i)
+    in.encoders.push_back({t0 + enc.t[i], enc.counts[i], enc.counts[n + i], enc.counts[2 * n + i], enc.counts[3 * n + i]});
+  if (sc.output.carmen_imu)
+    for (std::size_t i = 0; i < imu.t.size(); ++i) {
+      auto m = mrpt::obs::CObservationIMU::Create();
+      m->timestamp = io::from_seconds(t0 + imu.t[i]);
+      m->set(mrpt::obs::IMU_WZ, imu.gyro[2 * imu.t.size() + i]);
+      in.imu.push_back(m);
+    }
+  odometry::OdometryOptions oo;
+  oo.meters_per_tick = sc.robot.meters_per_tick;
+  oo.track_width = sc.robot.track_width;
+  oo.use_imu = sc.output.carmen_imu;
+  const auto steps = odometry::motion_steps(in, oo);
+  const auto odo = odometry::dead_reckoning(steps);
+  io::SensorLog log;
+  for (std::size_t i = 0; i < odo.size(); ++i) {
+    auto m = mrpt::obs::CObservationOdometry::Create();
+    m->timestamp = io::from_seconds(odo[i].t);
+    m->odometry = odo[i].pose;
+    m->hasVelocities = true;
+    if (i > 0) m->velocityLocal = mrpt::math::TTwist2D(steps[i - 1].v, 0, steps[i - 1].w);
+    log.odometry.push_back(m);
+  }
+  const auto& L = sc.lidar;
+  const std::size_t k = lidar.t.size();
+  const double aperture = (L.beams - 1) * L.increment;
+  for (std::size_t j = 0; j < k; ++j) {
+    auto scan = mrpt::obs::CObservation2DRangeScan::Create();
+    scan->timestamp = io::from_seconds(t0 + lidar.t[j]);
+    scan->aperture = static_cast<float>(aperture);
+    scan->rightToLeft = true;
+    scan->maxRange = static_cast<float>(L.range_max);
+    scan->sensorPose = mrpt::poses::CPose3D(sc.robot.lidar_x, sc.robot.lidar_y, 0, L.angle_min + aperture / 2, 0, 0);
+    scan->resizeScan(static_cast<std::size_t>(L.beams));
+    for (int b = 0; b < L.beams; ++b) {
+      const float r = lidar.ranges[static_cast<std::size_t>(b) * k + j];
+      scan->setScanRange(static_cast<std::size_t>(b), r);
+      scan->setScanRangeValidity(static_cast<std::size_t>(b), r >= L.range_min && r < L.range_max);
+    }
+    log.scans.push_back(scan);
+    log.scan_odometry.push_back(odometry::interpolate(odo, t0 + lidar.t[j]));
+  }
+  io::CarmenWriteOptions wo;
+  wo.robot_laser = true;
+  wo.hostname = "slam_sim";
+  wo.header = {"slam_sim world '" + sc.name + "' (seed " + std::to_string(sc.seed) + "): " + std::to_string(k) +
+                   " scans of " + std::to_string(L.beams) + " beams",
+               "laser at x " + num(sc.robot.lidar_x) + " y " + num(sc.robot.lidar_y) +
+                   " m on the robot (give it to slam_app as robot.lidar_x / lidar_y); odometry from the wheel encoders" +
+                   (sc.output.carmen_imu ? " and the gyro" : ""),
+               "ground truth: ground_truth/lidar.tum (body pose at each scan stamp)"};
+  io::write_carmen(path, log, wo);
 }
 
 }  // namespace
@@ -231,28 +315,37 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   sum.encoders = enc.t.size();
   sum.imu = imu.t.size();
   if (enc.t.size() < 2 || imu.t.size() < 2) io::fail(sc.ini_path, "[motion]: the run is too short to hold sensor data");
-  io::write_npz((out / ("Encoders" + N + ".npz")).string(),
-                {{"counts", NpyArray::from_int16(enc.counts, {4, enc.t.size()})},
-                 {"time_stamps", NpyArray::from_double(absolute(enc.t, t0), {enc.t.size()})}},
-                true);
-  io::write_npz((out / ("Imu" + N + ".npz")).string(),
-                {{"angular_velocity", NpyArray::from_double(imu.gyro, {3, imu.t.size()})},
-                 {"linear_acceleration", NpyArray::from_double(imu.accel, {3, imu.t.size()})},
-                 {"time_stamps", NpyArray::from_double(absolute(imu.t, t0), {imu.t.size()})}},
-                true);
+  const bool carmen = sc.output.format == OutputOptions::Format::Carmen;
+  if (!carmen) {
+    io::write_npz((out / ("Encoders" + N + ".npz")).string(),
+                  {{"counts", NpyArray::from_int16(enc.counts, {4, enc.t.size()})},
+                   {"time_stamps", NpyArray::from_double(absolute(enc.t, t0), {enc.t.size()})}},
+                  true);
+    io::write_npz((out / ("Imu" + N + ".npz")).string(),
+                  {{"angular_velocity", NpyArray::from_double(imu.gyro, {3, imu.t.size()})},
+                   {"linear_acceleration", NpyArray::from_double(imu.accel, {3, imu.t.size()})},
+                   {"time_stamps", NpyArray::from_double(absolute(imu.t, t0), {imu.t.size()})}},
+                  true);
+  }
 
   progress("lidar", 0, 1);
   const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed, threads);
   sum.scans = lidar.t.size();
-  io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
-                {{"angle_min", NpyArray::scalar(kLidarAngleMin)},
-                 {"angle_max", NpyArray::scalar(kLidarAngleMin + (kLidarBeams - 1) * kLidarIncrement)},
-                 {"angle_increment", NpyArray::scalar(kLidarIncrement)},
-                 {"range_min", NpyArray::scalar(sc.lidar.range_min)},
-                 {"range_max", NpyArray::scalar(sc.lidar.range_max)},
-                 {"ranges", NpyArray::from_float(lidar.ranges, {static_cast<std::size_t>(kLidarBeams), lidar.t.size()})},
-                 {"time_stamps", NpyArray::from_double(absolute(lidar.t, t0), {lidar.t.size()})}},
-                true);
+  const auto& L = sc.lidar;
+  if (carmen) {
+    progress("carmen log", 0, 1);
+    write_carmen_log((out / "log.clf.gz").string(), sc, enc, imu, lidar);
+  } else {
+    io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
+                  {{"angle_min", NpyArray::scalar(L.angle_min)},
+                   {"angle_max", NpyArray::scalar(L.angle_min + (L.beams - 1) * L.increment)},
+                   {"angle_increment", NpyArray::scalar(L.increment)},
+                   {"range_min", NpyArray::scalar(L.range_min)},
+                   {"range_max", NpyArray::scalar(L.range_max)},
+                   {"ranges", NpyArray::from_float(lidar.ranges, {static_cast<std::size_t>(L.beams), lidar.t.size()})},
+                   {"time_stamps", NpyArray::from_double(absolute(lidar.t, t0), {lidar.t.size()})}},
+                  true);
+  }
 
   // Kinect: disparity and RGB on their own clocks, each frame rendered at its own true pose.
   std::vector<double> td, tr;
@@ -295,10 +388,11 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   remove_stale(ddir, "disparity" + N, td.size());
   remove_stale(rdir, "rgb" + N, tr.size());
   // Kinect<N>.npz needs at least one stamp per stream to load; an empty run keeps the key with no samples.
-  io::write_npz((out / ("Kinect" + N + ".npz")).string(),
-                {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
-                 {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
-                true);
+  if (!carmen)
+    io::write_npz((out / ("Kinect" + N + ".npz")).string(),
+                  {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
+                   {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
+                  true);
 
   // Ground truth.
   progress("ground truth", 0, 1);

@@ -103,7 +103,11 @@ TrueMotion waypoint_motion(const Scenario& sc) {
   double x = first.x, y = first.y, yaw = first.yaw;
   std::size_t i = 0;
   const double dt = m.step;
-  const double limit = 3600;  // s of simulated driving before giving up
+  // Simulated driving before giving up: an hour, plus ten times the time the
+  // waypoint path takes at full speed (long runs through large buildings).
+  double route = 0;
+  for (std::size_t k = 0; k < targets.size(); ++k) route += norm(targets[k] - (k ? targets[k - 1] : wp[0]));
+  const double limit = 3600 + 10 * route / m.max_speed;
   bool stopping = false;
   while (true) {
     double v_des = 0, w_des = 0;

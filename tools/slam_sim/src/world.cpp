@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -65,7 +66,7 @@ std::string trim(const std::string& s) {
 /// and keys never read are reported as unknown.
 class Ini {
  public:
-  explicit Ini(const std::string& path) : path_(path) {
+  Ini(const std::string& path, const std::vector<std::string>& overrides) : path_(path) {
     if (!fs::is_regular_file(path)) io::fail(path, "scenario ini not found");
     try {
       cfg_ = std::make_unique<mrpt::config::CConfigFile>(path);
@@ -73,6 +74,13 @@ class Ini {
       io::fail(path, std::string("cannot parse ini: ") + e.what());
     }
     check_duplicates();
+    for (const auto& o : overrides) {
+      const auto dot = o.find('.'), eq = o.find('=');
+      if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2)
+        io::fail(path, "override '" + o + "': expected SECTION.KEY=VALUE");
+      cfg_->write(o.substr(0, dot), o.substr(dot + 1, eq - dot - 1), o.substr(eq + 1));
+    }
+    cfg_->discardSavingChanges();  // overrides live in memory only: never write them into the file
   }
   const std::string& path() const { return path_; }
 
@@ -261,10 +269,90 @@ void need_args(const Ini& ini, const std::string& sec, const std::string& key, c
   if (s.args.size() != n) ini.bad(sec, key, "'" + s.kind + "' takes " + usage);
 }
 
-void read_walls(Ini& ini, World& w, SurfaceOpts def) {
+/// Seed of generated geometry: the ini's [world] seed and the key's name.
+std::uint64_t layout_seed(std::uint64_t world_seed, const std::string& key) {
+  std::uint64_t h = 1469598103934665603ull ^ (world_seed * 0x9E3779B97F4A7C15ull);
+  for (const char c : key) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+/// `rooms x0 y0 x1 y1 depth width [door=] [door_at=] [closed=] [furniture=]`:
+/// a row of equal rooms to the left of the corridor wall line (x0, y0) ->
+/// (x1, y1), each `depth` deep and about `width` wide (the row is split into
+/// equal rooms), with a doorway `door` wide centred at `door_at` (a fraction
+/// of the room's width) in the corridor wall. A fraction `closed` of the
+/// doors (drawn from the seed) is shut, and each room gets `furniture`
+/// boxes at seeded places: look-alike rooms, as in a hospital ward.
+void add_rooms(const Ini& ini, const std::string& sec, const std::string& key, ShapeLine& s, SurfaceOpts def,
+               std::uint64_t seed, World& w) {
+  need_args(ini, sec, key, s, 6, "x0 y0 x1 y1 depth width [door=m] [door_at=fraction] [closed=fraction] [furniture=n]");
+  double door = 1.0, door_at = 0.5, closed = 0.0;
+  int furniture = 0;
+  for (auto it = s.opts.begin(); it != s.opts.end();) {
+    const auto& [k, v] = *it;
+    if (k == "door") door = ini.parse_number(sec, key, v);
+    else if (k == "door_at") door_at = ini.parse_number(sec, key, v);
+    else if (k == "closed") closed = ini.parse_number(sec, key, v);
+    else if (k == "furniture") {
+      const double f = ini.parse_number(sec, key, v);
+      if (f != std::floor(f) || f < 0 || f > 20) ini.bad(sec, key, "furniture must be a whole number 0..20");
+      furniture = static_cast<int>(f);
+    } else {
+      ++it;
+      continue;
+    }
+    it = s.opts.erase(it);
+  }
+  const SurfaceOpts o = surface(ini, sec, key, s, def);
+  const V2 a{s.args[0], s.args[1]}, b{s.args[2], s.args[3]};
+  const double depth = s.args[4], nominal = s.args[5], len = norm(b - a);
+  if (!(len > 0)) ini.bad(sec, key, "the wall line has zero length");
+  if (!(depth > 0 && nominal > 0)) ini.bad(sec, key, "depth and width must be positive");
+  const int count = std::max(1, static_cast<int>(std::lround(len / nominal)));
+  const double width = len / count;
+  if (!(door > 0 && door < width - 0.2)) ini.bad(sec, key, "door must be positive and leave 0.1 m of wall each side");
+  if (!(door_at * width - door / 2 >= 0.1 && door_at * width + door / 2 <= width - 0.1))
+    ini.bad(sec, key, "door_at puts the doorway outside the room's wall");
+  if (!(closed >= 0 && closed <= 1)) ini.bad(sec, key, "closed must be in [0, 1]");
+  const V2 u = (1.0 / len) * (b - a), n{-u.y, u.x};  // along the corridor; into the rooms
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  auto wall = [&](V2 p, V2 q, Rgb c) { w.walls.push_back({p, q, o.height, c, o.material}); };
+  const Rgb door_color{120, 90, 60};
+  for (int k = 0; k < count; ++k) {
+    const double s0 = k * width, g0 = s0 + door_at * width - door / 2, g1 = g0 + door;
+    wall(a + s0 * u, a + g0 * u, o.color);
+    wall(a + g1 * u, a + (s0 + width) * u, o.color);
+    if (U(rng) < closed) wall(a + g0 * u, a + g1 * u, door_color);
+    wall(a + s0 * u, a + s0 * u + depth * n, o.color);  // partition (the first closes the row)
+    for (int f = 0; f < furniture; ++f) {
+      Box bx;
+      bx.size = {0.4 + 1.4 * U(rng), 0.4 + 0.8 * U(rng)};
+      bx.yaw = std::atan2(u.y, u.x) + (U(rng) < 0.5 ? 0.0 : M_PI / 2) + 0.3 * (U(rng) - 0.5);
+      bx.height = 0.5 + 0.8 * U(rng);
+      bx.color = {static_cast<std::uint8_t>(60 + 150 * U(rng)), static_cast<std::uint8_t>(60 + 150 * U(rng)),
+                  static_cast<std::uint8_t>(60 + 150 * U(rng))};
+      // Keep clear of the walls (the half-diagonal) and of the doorway's first metre.
+      const double r = 0.5 * std::hypot(bx.size.x, bx.size.y) + 0.05;
+      const double along0 = s0 + r, along1 = s0 + width - r, deep0 = std::max(r, 1.0 + r * 0.5), deep1 = depth - r;
+      const double ua = U(rng), ub = U(rng);
+      if (along1 <= along0 || deep1 <= deep0) continue;
+      bx.center = a + (along0 + ua * (along1 - along0)) * u + (deep0 + ub * (deep1 - deep0)) * n;
+      w.boxes.push_back(bx);
+    }
+  }
+  wall(b, b + depth * n, o.color);             // the last partition
+  wall(a + depth * n, b + depth * n, o.color); // back wall
+}
+
+void read_walls(Ini& ini, World& w, SurfaceOpts def, std::uint64_t seed) {
   const std::string sec = "walls";
   for (const auto& key : ini.keys(sec)) {
     ShapeLine s = parse_shape(ini, sec, key, ini.str(sec, key, ""));
+    if (s.kind == "rooms") {
+      add_rooms(ini, sec, key, s, def, layout_seed(seed, key), w);
+      continue;
+    }
     const SurfaceOpts o = surface(ini, sec, key, s, def);
     std::vector<V2> pts;
     bool closed = false;
@@ -279,7 +367,7 @@ void read_walls(Ini& ini, World& w, SurfaceOpts def) {
       if (s.args.size() % 2 != 0 || s.args.size() < (closed ? 6u : 4u))
         ini.bad(sec, key, "'" + s.kind + "' takes x y pairs (at least " + (closed ? "3" : "2") + " points)");
     } else {
-      ini.bad(sec, key, "unknown wall kind '" + s.kind + "' (segment, polyline, polygon, rectangle)");
+      ini.bad(sec, key, "unknown wall kind '" + s.kind + "' (segment, polyline, polygon, rectangle, rooms)");
     }
     for (std::size_t i = 0; i + 1 < s.args.size(); i += 2) pts.push_back({s.args[i], s.args[i + 1]});
     if (closed) pts.push_back(pts.front());
@@ -357,8 +445,8 @@ std::string resolve(const std::string& ini_path, const std::string& p) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& ini_path, long long seed_override) {
-  Ini ini(ini_path);
+Scenario load_scenario(const std::string& ini_path, long long seed_override, const std::vector<std::string>& overrides) {
+  Ini ini(ini_path, overrides);
   Scenario sc;
   sc.ini_path = ini_path;
   sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());
@@ -373,7 +461,7 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override) {
   w.occupancy_resolution = ini.positive("world", "occupancy_resolution", w.occupancy_resolution);
   SurfaceOpts wall_def{ini.positive("world", "wall_height", 2.5), ini.color("world", "wall_color", Rgb{205, 200, 190}),
                        Material::Normal};
-  read_walls(ini, w, wall_def);
+  read_walls(ini, w, wall_def, static_cast<std::uint64_t>(seed));
   read_obstacles(ini, w);
   read_ramps(ini, w);
   if (w.walls.empty() && w.boxes.empty() && w.cylinders.empty()) io::fail(ini_path, "[walls]: the world has no walls or obstacles");
@@ -474,6 +562,22 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override) {
   l.range_noise = ini.non_negative("lidar", "range_noise", l.range_noise);
   l.dropout = ini.probability("lidar", "dropout", l.dropout);
   l.dark_dropout = ini.probability("lidar", "dark_dropout", l.dark_dropout);
+  l.beams = ini.integer("lidar", "beams", l.beams);
+  if (l.beams < 2 || l.beams > 10000) ini.bad("lidar", "beams", "must be in 2..10000");
+  const double fov = ini.num("lidar", "fov_deg", 270.0);
+  if (!(fov > 0 && fov <= 360)) ini.bad("lidar", "fov_deg", "must be in (0, 360]");
+  l.increment = fov * M_PI / 180 / (l.beams - 1);
+  l.angle_min = ini.has("lidar", "first_deg") ? ini.num("lidar", "first_deg", 0) * M_PI / 180 : -0.5 * fov * M_PI / 180;
+
+  OutputOptions& out = sc.output;
+  const std::string format = ini.str("output", "format", "ece276a");
+  if (format == "ece276a") out.format = OutputOptions::Format::Ece276a;
+  else if (format == "carmen") out.format = OutputOptions::Format::Carmen;
+  else ini.bad("output", "format", "expected ece276a or carmen, got '" + format + "'");
+  out.carmen_imu = ini.boolean("output", "carmen_imu", out.carmen_imu);
+  if (out.format == OutputOptions::Format::Ece276a &&
+      (l.beams != 1081 || std::abs(l.increment - 0.25 * M_PI / 180) > 1e-9 || std::abs(l.angle_min + 135 * M_PI / 180) > 1e-9))
+    ini.bad("lidar", "beams", "the ECE276A format has the Hokuyo's 1081 beams over 270 deg; other layouts need [output] format = carmen");
 
   KinectOptions& kn = sc.kinect;
   kn.enabled = ini.boolean("kinect", "enabled", kn.enabled);
@@ -488,7 +592,11 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override) {
   kn.max_frames = ini.integer("kinect", "max_frames", kn.max_frames);
   if (kn.max_frames < 0) ini.bad("kinect", "max_frames", "must not be negative");
 
-  ini.check_unused({"world", "walls", "obstacles", "ramps", "floor", "robot", "motion", "encoders", "imu", "lidar", "kinect"});
+  if (sc.output.format == OutputOptions::Format::Carmen && kn.enabled)
+    ini.bad("kinect", "enabled", "CARMEN logs hold no camera: set it false with [output] format = carmen");
+
+  ini.check_unused({"world", "walls", "obstacles", "ramps", "floor", "robot", "motion", "encoders", "imu", "lidar",
+                    "kinect", "output"});
   return sc;
 }
 

@@ -38,13 +38,9 @@ struct ImuData {
 };
 ImuData simulate_imu(const TrueMotion& motion, const ImuOptions& o, std::uint64_t seed);
 
-/// Hokuyo UTM-30LX geometry, fixed by the data format.
-constexpr int kLidarBeams = 1081;
-constexpr double kLidarAngleMin = -135.0 * M_PI / 180, kLidarIncrement = 0.25 * M_PI / 180;
-
 struct LidarData {
   std::vector<double> t;
-  std::vector<float> ranges;  ///< (1081, K) row-major; 0 = dropout, range_max = no return
+  std::vector<float> ranges;  ///< (beams, K) row-major; 0 = dropout, range_max = no return
 };
 /// Lidar pose = body pose (3-D, tilted on ramps) composed with the mounting.
 mrpt::poses::CPose3D lidar_pose(const TrueMotion& motion, const RobotOptions& robot, double t);

@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -128,6 +129,11 @@ struct ImuOptions {
 
 struct LidarOptions {
   ClockOptions clock{40, 0.001, 0.0, 0.0};
+  /// Beam layout: `beams` evenly spaced from angle_min by increment (rad,
+  /// counter-clockwise, laser frame). Default: the course's Hokuyo UTM-30LX,
+  /// which the ECE276A format requires; CARMEN output takes any layout.
+  int beams = 1081;
+  double angle_min = -135.0 * M_PI / 180, increment = 0.25 * M_PI / 180;
   double range_min = 0.1, range_max = 30.0;
   double range_noise = 0.015;      ///< m
   double dropout = 0.003;          ///< probability a beam returns nothing (written as 0)
@@ -141,6 +147,16 @@ struct KinectOptions {
   double min_depth = 0.45, max_depth = 6.0;
   double disparity_noise = 0;  ///< disparity units, Gaussian before rounding
   int max_frames = 0;          ///< 0 = no limit
+};
+
+/// What the data set looks like on disk.
+struct OutputOptions {
+  enum class Format { Ece276a, Carmen } format = Format::Ece276a;
+  /// CARMEN: ODOM lines at the encoder stamps integrate the encoders' speed
+  /// and, when true, the gyro's yaw rate (else the wheels' difference, as
+  /// CARMEN robots book it); ROBOTLASER1 lines carry the odometry pose
+  /// interpolated at each scan.
+  bool carmen_imu = false;
 };
 
 /// Everything one ini file describes.
@@ -157,11 +173,16 @@ struct Scenario {
   ImuOptions imu;
   LidarOptions lidar;
   KinectOptions kinect;
+  OutputOptions output;
 };
 
 /// Reads a scenario ini (MRPT ini dialect). Throws io::InputError
 /// "<file>: [section] key: problem" for missing files, unknown sections or
-/// keys, and malformed values. `seed_override` (>= 0) replaces [world] seed.
-Scenario load_scenario(const std::string& ini_path, long long seed_override = -1);
+/// keys, and malformed values. `seed_override` (>= 0) replaces [world] seed
+/// for every noise stream; generated geometry ([walls] rooms) keeps the
+/// ini's own seed, so a different seed gives new noise in the same building.
+/// `overrides` ("section.key=value") replace or add keys before reading.
+Scenario load_scenario(const std::string& ini_path, long long seed_override = -1,
+                       const std::vector<std::string>& overrides = {});
 
 }  // namespace slam::sim
