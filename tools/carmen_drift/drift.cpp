@@ -44,7 +44,9 @@ RestampResult restamp(const std::vector<double>& t, Restamp mode, double period)
     r.how = "repaired " + std::to_string(bad);
     return r;
   }
-  for (std::size_t i = 0; i < t.size(); ++i) r.stamps[i] = t.front() + static_cast<double>(i) * period;
+  // A broken clock may start anywhere, even before the epoch: count from its first stamp, or 0.
+  const double first = std::isfinite(t.front()) && t.front() > 0 ? t.front() : 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) r.stamps[i] = first + static_cast<double>(i) * period;
   r.how = "synthesized";
   return r;
 }

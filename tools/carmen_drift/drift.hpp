@@ -41,7 +41,8 @@ struct RestampResult {
 /// backwards or stands still only at a few scans (under 5 % of the steps:
 /// each such stamp becomes its predecessor's + 1 ms); replaces a broken clock
 /// (more than that: logs whose stamps are all 0, or printed with too few
-/// digits) with first + i * period. Always: synthesizes. Never: keeps.
+/// digits) with first + i * period (first: the first stamp, or 0 if that is
+/// not positive). Always: synthesizes. Never: keeps.
 RestampResult restamp(const std::vector<double>& stamps, Restamp mode, double period);
 
 /// Position error statistics of an odometry against its reference.
