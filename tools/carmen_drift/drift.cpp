@@ -44,8 +44,10 @@ RestampResult restamp(const std::vector<double>& t, Restamp mode, double period)
     r.how = "repaired " + std::to_string(bad);
     return r;
   }
-  // A broken clock may start anywhere, even before the epoch: count from its first stamp, or 0.
-  const double first = std::isfinite(t.front()) && t.front() > 0 ? t.front() : 0.0;
+  // A broken clock may start anywhere, even before the epoch (which MRPT's
+  // clock cannot hold: it reads back as ~1.8e12 s): count from its first
+  // stamp when that is a plausible time, else from 0.
+  const double first = std::isfinite(t.front()) && t.front() > 0 && t.front() < 1e10 ? t.front() : 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) r.stamps[i] = first + static_cast<double>(i) * period;
   r.how = "synthesized";
   return r;

@@ -42,7 +42,7 @@ struct RestampResult {
 /// each such stamp becomes its predecessor's + 1 ms); replaces a broken clock
 /// (more than that: logs whose stamps are all 0, or printed with too few
 /// digits) with first + i * period (first: the first stamp, or 0 if that is
-/// not positive). Always: synthesizes. Never: keeps.
+/// not a plausible time in (0, 1e10) s). Always: synthesizes. Never: keeps.
 RestampResult restamp(const std::vector<double>& stamps, Restamp mode, double period);
 
 /// Position error statistics of an odometry against its reference.

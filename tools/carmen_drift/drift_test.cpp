@@ -90,8 +90,8 @@ TEST(Restamp, KeepsRepairsOrSynthesizes) {
   EXPECT_EQ(s.how, "synthesized");
   EXPECT_DOUBLE_EQ(s.stamps[4], 1.01893e9 + 2.0);
   EXPECT_EQ(drift::restamp(broken, drift::Restamp::Never, 0.5).stamps, broken);
-  // A clock that starts before the epoch (infinite-corridor: -0.446 s, then 4.29e9) counts from 0.
-  const auto neg = drift::restamp({-0.446, -0.446, 4.29497e9, 4.29497e9}, drift::Restamp::Auto, 1.0);
+  // A clock that starts before the epoch (infinite-corridor: -0.446 s, read back as 1.8e12 s) counts from 0.
+  const auto neg = drift::restamp({1844674407370.5, 1844674407370.5, 4.29497e9, 4.29497e9}, drift::Restamp::Auto, 1.0);
   EXPECT_EQ(neg.stamps, (std::vector<double>{0, 1, 2, 3}));
   EXPECT_EQ(drift::restamp(good, drift::Restamp::Always, 2.0).stamps, (std::vector<double>{1, 3, 5, 7}));
 }
