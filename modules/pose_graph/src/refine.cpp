@@ -211,28 +211,52 @@ class Refiner {
   }
 
   void add_sequential(int k) {
-    bool from_odometry = false;
-    const CPose2D odo = predicted_motion(kf_[k - 1].scan, kf_[k].scan, &from_odometry);
-    const CPose2D guess = est_[k - 1] + odo;
+    // Two predictions: the wheel odometry's and the initial estimate's. Each
+    // is matched; the odometry's wins unless the estimate's fits clearly
+    // better (odometry glitches), so neither a poor filter nor a slipping
+    // wheel decides alone.
+    struct Guess {
+      CPose2D pose;
+      bool from_odometry;
+    };
+    std::vector<Guess> guesses;
+    const std::size_t a = kf_[k - 1].scan, b = kf_[k].scan;
+    const CPose2D by_estimate = est_[k - 1] + ((*poses_)[b] - (*poses_)[a]);
+    if (!odometry_->empty() && regular_stamp(a) && regular_stamp(b))
+      guesses.push_back({est_[k - 1] + ((*odometry_)[b] - (*odometry_)[a]), true});
+    if (guesses.empty() || (-guesses[0].pose + by_estimate).norm() > 0.02 ||
+        std::abs((-guesses[0].pose + by_estimate).phi()) > 0.01)
+      guesses.push_back({by_estimate, false});
     // Local map in the world frame (frame of keyframe k-1 would do equally).
     std::vector<Point2> pts;
     for (int j = std::max(0, k - o_.local_map_keyframes); j < k; ++j) append_transformed(kf_[j].map_points, est_[j], pts);
     // Only the part of the map the scan can reach within the window (speed).
-    const auto box = reach(kf_[k].match_points, guess,
-                           o_.local_linear_window + 1.0);
+    auto box = reach(kf_[k].match_points, guesses[0].pose, o_.local_linear_window + 1.0);
+    for (const auto& g : guesses) {
+      const auto bg = reach(kf_[k].match_points, g.pose, o_.local_linear_window + 1.0);
+      box[0] = std::min(box[0], bg[0]), box[1] = std::min(box[1], bg[1]);
+      box[2] = std::max(box[2], bg[2]), box[3] = std::max(box[3], bg[3]);
+    }
     const auto pyramid = build_pyramid(LikelihoodGrid(pts, o_.grid_resolution, o_.grid_sigma, box.data()), 3);
-    SearchOptions so;
-    so.linear_window = o_.local_linear_window, so.angular_window = o_.local_angular_window;
-    so.angular_step = o_.local_angular_step;
-    so.prior_linear_sigma = o_.local_prior_linear_sigma, so.prior_angular_sigma = o_.local_prior_angular_sigma;
-    // Where the odometry is trusted, a look-alike stretch of corridor half a
-    // metre away must not win on a marginally better score.
-    if (from_odometry) so.prior_linear_sigma = o_.local_prior_linear_sigma_odometry;
-    const MatchResult coarse = correlative_search(pyramid, kf_[k].match_points, guess, so);
-    const MatchPrior prior = local_prior(guess, from_odometry);
-    const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose, &prior);
-    const bool ok = fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution;
-    const CPose2D pose = ok ? fine.pose : guess;
+    bool ok = false;
+    CPose2D pose = guesses[0].pose;
+    double best = -1;
+    for (const auto& g : guesses) {
+      SearchOptions so;
+      so.linear_window = o_.local_linear_window, so.angular_window = o_.local_angular_window;
+      so.angular_step = o_.local_angular_step;
+      so.prior_linear_sigma = o_.local_prior_linear_sigma, so.prior_angular_sigma = o_.local_prior_angular_sigma;
+      // Where the odometry predicts, a look-alike stretch of corridor half a
+      // metre away must not win on a marginally better score.
+      if (g.from_odometry) so.prior_linear_sigma = o_.local_prior_linear_sigma_odometry;
+      const MatchResult coarse = correlative_search(pyramid, kf_[k].match_points, g.pose, so);
+      const MatchPrior prior = local_prior(g.pose, g.from_odometry);
+      const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose, &prior);
+      const bool good = fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution;
+      const double margin = g.from_odometry ? 0.0 : o_.estimate_score_margin;
+      if (good && fine.score - margin > best) best = fine.score - margin, pose = fine.pose, ok = true;
+    }
+    if (!ok) pose = guesses.back().pose;  // the estimate's, when matching fails
     est_.push_back(pose);
     travel_.push_back(travel_.back() + (pose - est_[k - 1]).norm());
     Edge e;

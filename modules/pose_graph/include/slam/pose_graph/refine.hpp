@@ -37,6 +37,7 @@ struct RefineOptions {
   double odometry_agreement_xy = 0.10;   ///< m; odometry predicts the motion where it agrees with the estimate this well
   double odometry_agreement_phi = 0.10;  ///< rad
   double irregular_stamp_fraction = 0.3; ///< stamps closer than this times the median gap to a neighbour's do not pull
+  double estimate_score_margin = 0.02;   ///< the estimate's prediction must match this much better than the odometry's
   // Submaps for loop closure (frozen, in the frame of their first keyframe)
   int submap_keyframes = 20;             ///< keyframes per submap; submaps start every half of this
   // Loop closure
