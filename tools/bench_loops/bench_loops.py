@@ -11,7 +11,7 @@ on data whose truth is known and whose odometry drifts far before loops close:
                       (tools/carmen_drift, seed 1, default drift model).
 
   tools/bench_loops/bench_loops.py [--data DIR] [--out DIR] [--sets hospital,hospital-hokuyo,radish]
-                                   [--regenerate] [--set SECTION.KEY=VALUE ...]
+                                   [--regenerate] [--set SECTION.KEY=VALUE ...] [--app SLAM_APP]
 
 For each data set: ATE against the truth (SE(2)-aligned), the relation metric on short-term
 relations (< 1 min apart) and on revisits of one place minutes apart (slam_relations from the
@@ -113,8 +113,9 @@ def main():
                     help="comma list of hospital, hospital-hokuyo, radish (all 13 logs) or radish/<name>")
     ap.add_argument("--regenerate", action="store_true", help="make the test data again")
     ap.add_argument("--set", action="append", default=[], help="extra slam_app override, for experiments")
+    ap.add_argument("--app", default=APP, help="the slam_app to measure (default: this build's)")
     a = ap.parse_args()
-    for exe in (APP, EVAL, RELATIONS, SIM, DRIFT):
+    for exe in (a.app, EVAL, RELATIONS, SIM, DRIFT):
         if not os.access(exe, os.X_OK):
             sys.exit(f"bench_loops: {exe} is missing: build first (tools/build.sh)")
     names = []
@@ -134,7 +135,7 @@ def main():
         folder = os.path.join(a.out, "runs", name)
         os.makedirs(folder, exist_ok=True)
         ours = os.path.join(folder, "slam_app")
-        cmd = [APP, "--ini", os.path.join(ROOT, "config/carmen.ini"), "--set", f"input.path={spec['log']}",
+        cmd = [a.app, "--ini", os.path.join(ROOT, "config/carmen.ini"), "--set", f"input.path={spec['log']}",
                "--set", f"robot.lidar_x={spec['laser_x']}", "--out", ours, "--quiet"]
         for s in a.set:
             cmd += ["--set", s]
