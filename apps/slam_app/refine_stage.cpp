@@ -24,6 +24,11 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "irregular_stamp_fraction", &g.irregular_stamp_fraction,
         "A scan whose stamp is closer than this times the median gap to a neighbour's gets no odometry pull.");
   t.add("refine", "grid_resolution", &g.grid_resolution, "m per cell of the matching grids.");
+  t.add("refine", "estimate_score_margin", &g.estimate_score_margin, "The estimate's prediction must match this much better than the odometry's.");
+  t.add("refine", "match_range_margin", &g.match_range_margin, "m; matched points stop this much short of max_range.");
+  t.add("refine", "surface_max_gap", &g.surface_max_gap, "m; consecutive beams this close join into a surface (0: points).");
+  t.add("refine", "surface_min_incidence", &g.surface_min_incidence, "rad; joins at a smaller angle to the beam are depth jumps.");
+  t.add("refine", "surface_max_offset", &g.surface_max_offset, "m; joins must continue a neighbouring join's line this closely.");
   t.add("refine", "grid_sigma", &g.grid_sigma, "m; std-dev of the Gaussian around each map point.");
   t.add("refine", "local_map_keyframes", &g.local_map_keyframes, "Previous keyframes forming the local map.");
   t.add("refine", "local_linear_window", &g.local_linear_window, "m; +- sequential search around the prediction.");
@@ -36,13 +41,22 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "local_min_score", &g.local_min_score, "Below this match score, fall back to the odometry increment.");
   t.add("refine", "submap_keyframes", &g.submap_keyframes, "Keyframes per loop-closure submap.");
   t.add("refine", "loop_every", &g.loop_every, "Search closures for every n-th keyframe.");
-  t.add("refine", "loop_search_radius", &g.loop_search_radius, "m; submap centres nearer than this are candidates.");
   t.add("refine", "loop_max_candidates", &g.loop_max_candidates, "Nearest candidate submaps tried per keyframe.");
   t.add("refine", "loop_min_gap", &g.loop_min_gap, "Keyframes between a submap's end and the query.");
-  t.add("refine", "loop_linear_window", &g.loop_linear_window, "m; +- closure search around the estimate.");
-  t.add("refine", "loop_gate_xy", &g.loop_gate_xy, "m; closure window limit: gate_xy + gate_per_m * path length.");
-  t.add("refine", "loop_gate_per_m", &g.loop_gate_per_m, "Closure window growth per metre travelled since the submap.");
-  t.add("refine", "loop_angular_window", &g.loop_angular_window, "rad; +- closure search.");
+  t.add("refine", "loop_retry_keyframes", &g.loop_retry_keyframes, "A submap searched is not searched again for this many keyframes.");
+  t.add("refine", "loop_window_xy", &g.loop_window_xy, "m; closure search window +- at no path length between submap and keyframe ...");
+  t.add("refine", "loop_window_per_m", &g.loop_window_per_m, "... plus this per metre of path length along the graph ...");
+  t.add("refine", "loop_max_window", &g.loop_max_window, "m; ... up to this.");
+  t.add("refine", "loop_angular_window", &g.loop_angular_window, "rad; +- closure search at no path length ...");
+  t.add("refine", "loop_angular_window_per_m", &g.loop_angular_window_per_m, "rad; ... plus this per metre ...");
+  t.add("refine", "loop_max_angular_window", &g.loop_max_angular_window, "rad; ... up to this.");
+  t.add("refine", "loop_overlap_radius", &g.loop_overlap_radius, "m; the keyframe must come this close to the submap centre, plus the window.");
+  t.add("refine", "loop_grid_resolution", &g.loop_grid_resolution, "m; cells of the coarse closure search grids.");
+  t.add("refine", "loop_grid_sigma", &g.loop_grid_sigma, "m; their kernel.");
+  t.add("refine", "loop_fine_sigma", &g.loop_fine_sigma, "m; kernel of the fine closure fit (grid_resolution cells).");
+  t.add("refine", "loop_min_coarse_score", &g.loop_min_coarse_score, "Coarse closure matches below this are not refined.");
+  t.add("refine", "loop_min_score_wide", &g.loop_min_score_wide, "Closure score needed with a search window of 5 m and more.");
+  t.add("refine", "loop_max_conflict", &g.loop_max_conflict, "Share of beams newly contradicting free space that rejects a closure (1: off).");
   t.add("refine", "loop_angular_step", &g.loop_angular_step, "rad; angular step of the closure search.");
   t.add("refine", "loop_branch_depth", &g.loop_branch_depth, "Branch-and-bound levels (top step 2^depth cells).");
   t.add("refine", "loop_cached_submaps", &g.loop_cached_submaps, "Submap grids kept in memory.");
@@ -97,6 +111,7 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
       .field("loop_closures_tested", double(st.loop_closures_tested))
       .field("loop_closures_accepted", double(st.loop_closures_accepted))
       .field("loop_closures_rejected", double(st.loop_closures_rejected))
+      .field("loop_closures_conflicting", double(st.loop_closures_conflicting))
       .field("optimizations", double(st.optimizations))
       .field("seconds", st.seconds)
       .field("sequential_s", st.seconds_sequential)

@@ -6,6 +6,8 @@
 #include <mrpt/poses/CPose3D.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -14,9 +16,12 @@
 #include <memory>
 #include <stdexcept>
 #include <thread>
+#include <limits>
+#include <queue>
 #include <unordered_set>
 
 #include "likelihood_grid.hpp"
+#include "slam/pose_graph/consistency.hpp"
 #include "scan_matcher.hpp"
 
 namespace slam::pose_graph {
@@ -25,10 +30,11 @@ namespace {
 using mrpt::poses::CPose2D;
 
 /// Valid beams as points in the robot frame (laser mount applied).
-std::vector<Point2> scan_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o) {
+std::vector<Point2> scan_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o,
+                                double range_margin = 0) {
   std::vector<Point2> out;
   const CPose2D mount(scan.sensorPose.x(), scan.sensorPose.y(), scan.sensorPose.yaw());
-  const double max_r = std::min(o.max_range, static_cast<double>(scan.maxRange) - 1e-3);
+  const double max_r = std::min(o.max_range, static_cast<double>(scan.maxRange) - 1e-3) - range_margin;
   for (std::size_t i = 0; i < scan.getScanSize(); ++i) {
     if (!scan.getScanRangeValidity(i)) continue;
     const double r = scan.getScanRange(i);
@@ -36,6 +42,56 @@ std::vector<Point2> scan_points(const mrpt::obs::CObservation2DRangeScan& scan, 
     const double a = scan.getScanAngle(i);
     const auto p = mount + mrpt::math::TPoint2D(r * std::cos(a), r * std::sin(a));
     out.push_back({p.x, p.y});
+  }
+  return out;
+}
+
+/// Valid beams as a polyline in the robot frame: consecutive end points are
+/// joined where they lie on one straight surface (the join continues a
+/// neighbouring join: its far end lies within `surface_max_offset` of that
+/// join's line, so a grazing beam into a doorway does not bend the wall; is at most
+/// `surface_max_gap` long and makes at least `surface_min_incidence` with
+/// the beam, else it is a jump in depth), and the joins are sampled every
+/// `step` m. With a beam every degree a wall seen at a grazing angle is hit
+/// metres apart; as separate points it would only match a scan that hits it
+/// at the same places, i.e. one taken from the same spot (a corridor then
+/// pulls each scan back towards the one before).
+std::vector<Point2> surface_points(const mrpt::obs::CObservation2DRangeScan& scan, const RefineOptions& o, double step) {
+  const CPose2D mount(scan.sensorPose.x(), scan.sensorPose.y(), scan.sensorPose.yaw());
+  const double max_r = std::min(o.max_range, static_cast<double>(scan.maxRange) - 1e-3);
+  std::vector<Point2> p;
+  std::vector<std::size_t> beam;
+  for (std::size_t i = 0; i < scan.getScanSize(); ++i) {
+    if (!scan.getScanRangeValidity(i)) continue;
+    const double r = scan.getScanRange(i);
+    if (!(r >= o.min_range && r <= max_r)) continue;
+    const double a = scan.getScanAngle(i);
+    const auto q = mount + mrpt::math::TPoint2D(r * std::cos(a), r * std::sin(a));
+    p.push_back({q.x, q.y});
+    beam.push_back(i);
+  }
+  const std::size_t n = p.size();
+  // Join j links p[j] and p[j + 1] (adjacent beams only).
+  auto adjacent = [&](std::size_t j) { return j + 1 < n && beam[j + 1] == beam[j] + 1; };
+  // Does point c lie on the line through a and b (within surface_max_offset)?
+  auto on_line = [&](const Point2& a, const Point2& b, const Point2& c) {
+    const double ux = b.x - a.x, uy = b.y - a.y, l = std::hypot(ux, uy);
+    return l > 0 && std::abs(ux * (c.y - a.y) - uy * (c.x - a.x)) / l <= o.surface_max_offset;
+  };
+  const double sin_min = std::sin(o.surface_min_incidence);
+  std::vector<Point2> out;
+  for (std::size_t j = 0; j < n; ++j) {
+    out.push_back(p[j]);
+    if (!adjacent(j)) continue;
+    const double sx = p[j + 1].x - p[j].x, sy = p[j + 1].y - p[j].y, len = std::hypot(sx, sy);
+    const double bx = p[j + 1].x - mount.x(), by = p[j + 1].y - mount.y(), bl = std::hypot(bx, by);
+    const double sine = len > 0 && bl > 0 ? std::abs(bx * sy - by * sx) / (len * bl) : 1.0;
+    if (len > o.surface_max_gap || sine < sin_min) continue;
+    const bool continues = (j > 0 && adjacent(j - 1) && on_line(p[j - 1], p[j], p[j + 1])) ||
+                           (adjacent(j + 1) && on_line(p[j + 1], p[j + 2], p[j]));
+    if (!continues) continue;
+    const int m = static_cast<int>(len / step);
+    for (int k = 1; k <= m; ++k) out.push_back({p[j].x + sx * k / (m + 1), p[j].y + sy * k / (m + 1)});
   }
   return out;
 }
@@ -105,6 +161,7 @@ struct Edge {
   CPose2D z;                    // pose of `to` in the frame of `from`
   double sigma_xy = 0, sigma_phi = 0;
   bool loop = false, active = true;
+  bool verified = false;        // a closure that has survived an optimisation
 };
 
 /// The final optimisation re-solves until every closure is consistent, within this many rounds.
@@ -124,7 +181,7 @@ class Refiner {
   std::vector<CPose2D> run(const std::vector<CPose2D>& poses,
                            const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans,
                            const std::vector<CPose2D>& odometry, const std::vector<double>& stamps) {
-    poses_ = &poses, odometry_ = &odometry, stamps_ = &stamps;
+    poses_ = &poses, odometry_ = &odometry, stamps_ = &stamps, scans_ = &scans;
     if (stamps.size() >= 2) {
       std::vector<double> gaps;
       for (std::size_t i = 1; i < stamps.size(); ++i) gaps.push_back(stamps[i] - stamps[i - 1]);
@@ -170,8 +227,18 @@ class Refiner {
       if (pts.size() < 10) continue;
       Keyframe f;
       f.scan = i, f.init = poses[i];
-      f.map_points = voxel_filter(pts, o_.grid_resolution);
-      f.match_points = voxel_filter(pts, o_.match_voxel);
+      f.map_points = voxel_filter(o_.surface_max_gap > 0 ? surface_points(*scans[i], o_, o_.grid_resolution) : pts,
+                                  o_.grid_resolution);
+      // Matched points stop short of the map's reach: a scan sees a little
+      // further along a corridor than the keyframes before it, and points
+      // beyond the map would pull the match back towards them.
+      f.match_points = voxel_filter(scan_points(*scans[i], o_, o_.match_range_margin), o_.match_voxel);
+      if (std::getenv("SLAM_DUMP_KF") && kf_.size() == 100) {
+        FILE* fo = std::fopen("/tmp/loops/kf_dump.txt", "w");
+        for (const auto& q : f.map_points) std::fprintf(fo, "M %.4f %.4f\n", q.x, q.y);
+        for (const auto& q : pts) std::fprintf(fo, "P %.4f %.4f\n", q.x, q.y);
+        std::fclose(fo);
+      }
       kf_.push_back(std::move(f));
     }
     st_.keyframes = kf_.size();
@@ -251,7 +318,7 @@ class Refiner {
       if (g.from_odometry) so.prior_linear_sigma = o_.local_prior_linear_sigma_odometry;
       const MatchResult coarse = correlative_search(pyramid, kf_[k].match_points, g.pose, so);
       const MatchPrior prior = local_prior(g.pose, g.from_odometry);
-      const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose, &prior);
+      const MatchResult fine = refine_match(pyramid[0], kf_[k].match_points, coarse.pose, &prior, 30);
       const bool good = fine.score >= o_.local_min_score && (fine.pose - coarse.pose).norm() < 2 * o_.grid_resolution;
       const double margin = g.from_odometry ? 0.0 : o_.estimate_score_margin;
       if (good && fine.score - margin > best) best = fine.score - margin, pose = fine.pose, ok = true;
@@ -280,49 +347,196 @@ class Refiner {
       s.centre.x += p.x() / (k - first + 1), s.centre.y += p.y() / (k - first + 1);
     }
     submaps_.push_back(std::move(s));
+    tried_.push_back(std::numeric_limits<int>::min() / 2);
+    attempts_.push_back(0);
     st_.submaps = submaps_.size();
   }
 
-  /// Tries the nearest old submaps for keyframe k; adds accepted closures.
+  /// Path length from keyframe k to every keyframe along the graph's edges
+  /// (sequential ones weigh the distance travelled, accepted closures
+  /// nothing), up to max_d: how far the estimate may have drifted between
+  /// the two, whatever the drift did to their estimated positions.
+  std::vector<double> graph_distance(int k, double max_d) const {
+    const int n = static_cast<int>(est_.size());
+    std::vector<std::vector<int>> loops(n);
+    for (const auto& e : edges_)
+      if (e.loop && e.active && e.verified) loops[e.from].push_back(e.to), loops[e.to].push_back(e.from);
+    std::vector<double> d(n, std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+    d[k] = 0;
+    q.push({0.0, k});
+    while (!q.empty()) {
+      const auto [dk, u] = q.top();
+      q.pop();
+      if (dk > d[u] || dk > max_d) continue;
+      auto relax = [&](int v, double w) {
+        if (dk + w < d[v]) d[v] = dk + w, q.push({d[v], v});
+      };
+      if (u > 0) relax(u - 1, std::abs(travel_[u] - travel_[u - 1]));
+      if (u + 1 < n) relax(u + 1, std::abs(travel_[u + 1] - travel_[u]));
+      for (int v : loops[u]) relax(v, 0.0);
+    }
+    return d;
+  }
+
+  /// Loop closures for keyframe k: each old submap it may overlap is a
+  /// candidate, with a search window that grows with the path length between
+  /// them along the graph (the drift allowed), not with a fixed radius around
+  /// a drifted estimate. At most loop_max_candidates searches per keyframe,
+  /// the least tried and nearest (in window units) first.
   bool search_loops(int k) {
-    std::vector<std::pair<double, int>> near;
+    const double max_d = (o_.loop_max_window - o_.loop_window_xy) / std::max(1e-9, o_.loop_window_per_m);
+    const auto dist = graph_distance(k, max_d);
+    struct Candidate {
+      int submap;
+      double window, angular_window, priority;
+    };
+    std::vector<Candidate> cand;
     for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
       const Submap& m = submaps_[s];
       if (m.last > k - o_.loop_min_gap) continue;
+      if (k - tried_[s] < o_.loop_retry_keyframes) continue;
+      double d = std::numeric_limits<double>::infinity();
+      for (int j = m.first; j <= m.last; ++j) d = std::min(d, dist[j]);
+      const double D = std::min(d, max_d);
+      const double w = std::min(o_.loop_max_window, o_.loop_window_xy + o_.loop_window_per_m * D);
+      const double aw = std::min(o_.loop_max_angular_window, o_.loop_angular_window + o_.loop_angular_window_per_m * D);
       const auto c = est_[m.first] + mrpt::math::TPoint2D(m.centre.x, m.centre.y);
-      const double d = std::hypot(c.x - est_[k].x(), c.y - est_[k].y());
-      if (d < o_.loop_search_radius) near.emplace_back(d, s);
+      const double gap = std::hypot(c.x - est_[k].x(), c.y - est_[k].y());
+      if (gap > w + o_.loop_overlap_radius) continue;
+      cand.push_back({s, w, aw, attempts_[s] + gap / (w + o_.loop_overlap_radius)});
     }
-    std::sort(near.begin(), near.end());
-    if (static_cast<int>(near.size()) > o_.loop_max_candidates) near.resize(std::max(0, o_.loop_max_candidates));
-    if (near.empty()) return false;
+    if (!debug_gt_.empty() && k % 40 == 0) {
+      // Which old submaps truly overlap this keyframe, and were they candidates?
+      std::vector<std::pair<double, int>> truthfit;
+      for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
+        const Submap& m = submaps_[s];
+        if (m.last > k - o_.loop_min_gap) continue;
+        const CPose2D truth = debug_gt_[kf_[k].scan] - debug_gt_[kf_[m.first].scan];
+        if (truth.norm() > 30) continue;
+        const auto tbox = reach(kf_[k].match_points, truth, 0.5);
+        const LikelihoodGrid tfine(m.points, o_.grid_resolution, o_.loop_fine_sigma, tbox.data());
+        truthfit.emplace_back(refine_match(tfine, kf_[k].match_points, truth).score, s);
+      }
+      std::sort(truthfit.rbegin(), truthfit.rend());
+      std::fprintf(stderr, "OVERLAP k %d (gt %.1f %.1f) candidates %zu:", k, debug_gt_[kf_[k].scan].x(), debug_gt_[kf_[k].scan].y(), cand.size());
+      for (std::size_t i = 0; i < std::min<std::size_t>(4, truthfit.size()); ++i) {
+        int rank = -1;
+        std::vector<Candidate> sorted = cand;
+        std::stable_sort(sorted.begin(), sorted.end(), [](const Candidate& a, const Candidate& b) { return a.priority < b.priority; });
+        for (std::size_t j = 0; j < sorted.size(); ++j) if (sorted[j].submap == truthfit[i].second) rank = static_cast<int>(j);
+        std::fprintf(stderr, " s%d score %.2f rank %d;", truthfit[i].second, truthfit[i].first, rank);
+      }
+      std::fprintf(stderr, "\n");
+    }
+    std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.priority < b.priority; });
+    if (static_cast<int>(cand.size()) > o_.loop_max_candidates) cand.resize(std::max(0, o_.loop_max_candidates));
+    if (cand.empty()) return false;
     std::vector<int> ids;
-    for (const auto& n : near) ids.push_back(n.second);
+    for (const auto& c : cand) ids.push_back(c.submap), tried_[c.submap] = k, ++attempts_[c.submap];
     ensure_pyramids(ids);
-    std::vector<MatchResult> res(near.size());
-    parallel_for(near.size(), o_.threads, [&](std::size_t i) {
-      const Submap& m = submaps_[near[i].second];
+    std::vector<MatchResult> res(cand.size());
+    std::vector<int> ambiguous(cand.size(), 0);
+    parallel_for(cand.size(), o_.threads, [&](std::size_t i) {
+      const Submap& m = submaps_[cand[i].submap];
       SearchOptions so;
-      // The estimate cannot have drifted more than the path since the anchor allows.
-      so.linear_window = std::min(o_.loop_linear_window,
-                                  o_.loop_gate_xy + o_.loop_gate_per_m * (travel_[k] - travel_[m.first]));
-      so.angular_window = o_.loop_angular_window;
+      so.linear_window = cand[i].window;
+      so.angular_window = cand[i].angular_window;
       so.angular_step = o_.loop_angular_step;
       const CPose2D guess = est_[k] - est_[m.first];
-      const MatchResult coarse = correlative_search(*m.pyramid, kf_[k].match_points, guess, so);
-      res[i] = refine_match((*m.pyramid)[0], kf_[k].match_points, coarse.pose);
-      if ((res[i].pose - coarse.pose).norm() > 2 * o_.grid_resolution) res[i].score = 0;
+      // The best few distinct coarse matches, each fitted on the fine grid:
+      // in a ward of look-alike rooms the coarse winner is often the wrong room.
+      const auto top = correlative_search_top(*m.pyramid, kf_[k].match_points, guess, so, o_.loop_match_candidates,
+                                              o_.loop_match_separation);
+      std::vector<MatchResult> fits;
+      for (const auto& coarse : top) {
+        if (coarse.score < o_.loop_min_coarse_score) continue;
+        const auto box = reach(kf_[k].match_points, coarse.pose, 0.5);
+        const LikelihoodGrid fine(m.points, o_.grid_resolution, o_.loop_fine_sigma, box.data());
+        MatchResult f = refine_match(fine, kf_[k].match_points, coarse.pose);
+        if ((f.pose - coarse.pose).norm() > 2 * o_.loop_grid_resolution) continue;
+        fits.push_back(f);
+      }
+      if (fits.empty()) return;
+      // Rank by the fit weighted by how far it moves the estimate (small
+      // drift is likelier than large); a second place that fits nearly as
+      // well makes the match ambiguous.
+      const double sigma = std::max(o_.loop_window_xy, cand[i].window / 2);
+      auto weight = [&](const MatchResult& f) {
+        const double d = (f.pose - guess).norm();
+        return f.score * std::exp(-d * d / (2 * sigma * sigma));
+      };
+      std::size_t b = 0;
+      for (std::size_t j = 1; j < fits.size(); ++j)
+        if (weight(fits[j]) > weight(fits[b])) b = j;
+      res[i] = fits[b];
+      for (std::size_t j = 0; j < fits.size(); ++j)
+        if (j != b && (fits[j].pose - fits[b].pose).norm() > o_.loop_match_separation / 2 &&
+            fits[j].score >= fits[b].score - o_.loop_ambiguity_margin)
+          ambiguous[i] = 1;
     });
-    st_.loop_closures_tested += near.size();
+    st_.loop_closures_tested += cand.size();
+    if (debug_gt_.size()) {
+      for (std::size_t i = 0; i < cand.size(); ++i) {
+        const Submap& m = submaps_[cand[i].submap];
+        const CPose2D truth = debug_gt_[kf_[k].scan] - debug_gt_[kf_[m.first].scan];
+        const CPose2D guess = est_[k] - est_[m.first];
+        const CPose2D err = (-truth) + res[i].pose, gerr = (-truth) + guess;
+        const auto tbox = reach(kf_[k].match_points, truth, 0.5);
+        const LikelihoodGrid tfine(m.points, o_.grid_resolution, o_.loop_fine_sigma, tbox.data());
+        const MatchResult tf = refine_match(tfine, kf_[k].match_points, truth);
+        std::fprintf(stderr, "TRUTHFIT k %d s %d score %.3f moved %.3f\n", k, cand[i].submap, tf.score, (tf.pose - truth).norm());
+        std::fprintf(stderr, "LOOP k %d s %d w %.1f aw %.2f guess_err %.2f %.3f score %.3f eig %.2f err %.2f %.3f amb %d\n", k,
+                     cand[i].submap, cand[i].window, cand[i].angular_window, gerr.norm(), gerr.phi(), res[i].score,
+                     res[i].eigen_ratio, err.norm(), err.phi(), ambiguous[i]);
+      }
+    }
     bool added = false;
-    for (std::size_t i = 0; i < near.size(); ++i) {
-      if (res[i].score < o_.loop_min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio) continue;
+    for (std::size_t i = 0; i < cand.size(); ++i) {
+      // A wide window holds many look-alike places: the wider, the better the fit must be.
+      const double wide = std::clamp((cand[i].window - 1.0) / 4.0, 0.0, 1.0);
+      const double min_score = o_.loop_min_score + wide * (o_.loop_min_score_wide - o_.loop_min_score);
+      if (res[i].score < min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio || ambiguous[i]) continue;
+      if (o_.loop_max_conflict < 1 && conflict(cand[i].submap, k, res[i].pose) > o_.loop_max_conflict) {
+        ++st_.loop_closures_conflicting;
+        continue;
+      }
       Edge e;
-      e.from = submaps_[near[i].second].first, e.to = k, e.z = res[i].pose;
+      e.from = submaps_[cand[i].submap].first, e.to = k, e.z = res[i].pose;
       e.sigma_xy = o_.loop_sigma_xy, e.sigma_phi = o_.loop_sigma_phi, e.loop = true;
       added = confirm(e) || added;
     }
     return added;
+  }
+
+  /// Free-space conflict of a closure: the submap's scans and the query's
+  /// recent scans, placed by the closure, in one evidence grid; the share of
+  /// beams that end where the other side's rays see free space, beyond what
+  /// each side contradicts itself. A look-alike room puts a shut door where
+  /// the true one was open, furniture where the other side looked through.
+  double conflict(int submap, int k, const CPose2D& z) const {
+    const Submap& m = submaps_[submap];
+    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> a, b;
+    std::vector<CPose2D> pa, pb;
+    for (int j = m.first; j <= m.last; ++j) a.push_back((*scans_)[kf_[j].scan]), pa.push_back(est_[j]);
+    const CPose2D at_k = est_[m.first] + z;  // where the closure puts keyframe k, world frame of the submap's estimate
+    for (int j = std::max(0, k - o_.loop_conflict_keyframes); j <= k; ++j)
+      b.push_back((*scans_)[kf_[j].scan]), pb.push_back(at_k + (est_[j] - est_[k]));
+    ConsistencyOptions co;
+    co.resolution = 0.05;
+    co.max_range = o_.max_range;
+    const double fa = score_consistency(a, pa, co).free_share, fb = score_consistency(b, pb, co).free_share;
+    auto all = a;
+    all.insert(all.end(), b.begin(), b.end());
+    auto pall = pa;
+    pall.insert(pall.end(), pb.begin(), pb.end());
+    const double f = score_consistency(all, pall, co).free_share;
+    if (!debug_gt_.empty()) {
+      const CPose2D truth = debug_gt_[kf_[k].scan] - debug_gt_[kf_[m.first].scan];
+      std::fprintf(stderr, "CONFLICT k %d s %d union %.4f a %.4f b %.4f err %.2f\n", k, submap, f, fa, fb, ((-truth) + z).norm());
+    }
+    return f - std::max(fa, fb);
   }
 
   /// A closure joins the graph once another one, from a different recent
@@ -341,6 +555,7 @@ class Refiner {
       if (!p.active) {  // `active` marks candidates already in the graph
         p.active = true;
         edges_.push_back(p);
+        debug_accept(p);
         ++st_.loop_closures_accepted;
       }
       accepted = true;
@@ -349,6 +564,7 @@ class Refiner {
     e.active = accepted;
     if (accepted) {
       edges_.push_back(e);
+      debug_accept(e);
       ++st_.loop_closures_accepted;
     }
     candidates_.push_back(e);
@@ -367,7 +583,7 @@ class Refiner {
     parallel_for(missing.size(), o_.threads, [&](std::size_t i) {
       Submap& m = submaps_[missing[i]];
       m.pyramid = std::make_shared<const std::vector<LikelihoodGrid>>(
-          build_pyramid(LikelihoodGrid(m.points, o_.grid_resolution, o_.grid_sigma), o_.loop_branch_depth));
+          build_pyramid(LikelihoodGrid(m.points, o_.loop_grid_resolution, o_.loop_grid_sigma), o_.loop_branch_depth));
     });
     while (static_cast<int>(cache_.size()) > std::max(o_.loop_cached_submaps, static_cast<int>(ids.size()))) {
       submaps_[cache_.front()].pyramid.reset();
@@ -425,6 +641,8 @@ class Refiner {
       }
       solve(iterations);
     }
+    for (auto& e : edges_)
+      if (e.loop && e.active) e.verified = true;
   }
 
   std::vector<CPose2D> all_poses(const std::vector<CPose2D>& poses,
@@ -455,7 +673,7 @@ class Refiner {
       so.linear_window = 2 * o_.grid_resolution, so.angular_window = 3 * o_.local_angular_step;
       so.angular_step = o_.local_angular_step;
       for (std::size_t i : members[k]) {
-        const auto match = voxel_filter(scan_points(*scans[i], o_), o_.match_voxel);
+        const auto match = voxel_filter(scan_points(*scans[i], o_, o_.match_range_margin), o_.match_voxel);
         if (match.size() < 10) continue;
         // Odometry can be wrong for single scans (stamps out of order): the
         // scan is also tried where the next keyframe, and the interpolation
@@ -487,6 +705,7 @@ class Refiner {
   const std::vector<CPose2D>* poses_ = nullptr;     // initial estimate, one per scan
   const std::vector<CPose2D>* odometry_ = nullptr;  // one per scan, or empty
   const std::vector<double>* stamps_ = nullptr;     // s, one per scan, or empty
+  const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>* scans_ = nullptr;
   double median_gap_ = 0;                           // between consecutive stamps
   std::vector<Keyframe> kf_;
   std::vector<CPose2D> est_;
@@ -495,6 +714,17 @@ class Refiner {
   std::vector<Submap> submaps_;
   std::vector<Edge> candidates_;  // recent closures that passed the match checks
   std::deque<int> cache_;  // submaps holding a pyramid, least recently used first
+  std::vector<int> tried_;     // per submap: the keyframe that last searched it
+ public:
+  std::vector<CPose2D> debug_gt_;
+  void debug_accept(const Edge& e) const {
+    if (debug_gt_.empty()) return;
+    const CPose2D truth = debug_gt_[kf_[e.to].scan] - debug_gt_[kf_[e.from].scan];
+    const CPose2D err = (-truth) + e.z;
+    std::fprintf(stderr, "ACCEPT %d -> %d err %.3f %.4f\n", e.from, e.to, err.norm(), err.phi());
+  }
+ private:
+  std::vector<int> attempts_;  // per submap: searches so far
 };
 
 }  // namespace
@@ -516,6 +746,17 @@ std::vector<CPose2D> refine_trajectory(const std::vector<CPose2D>& poses,
   RefineStats st;
   st.scans = poses.size();
   Refiner r(options, st);
+  if (const char* gt = std::getenv("SLAM_DEBUG_GT")) {
+    FILE* f = std::fopen(gt, "r");
+    char line[512];
+    while (f && std::fgets(line, sizeof line, f)) {
+      if (line[0] == '#') continue;
+      double t, x, y, z, qx, qy, qz, qw;
+      if (std::sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf", &t, &x, &y, &z, &qx, &qy, &qz, &qw) == 8)
+        r.debug_gt_.emplace_back(x, y, 2 * std::atan2(qz, qw));
+    }
+    if (f) std::fclose(f);
+  }
   auto out = r.run(poses, scans, odometry, stamps);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = st;

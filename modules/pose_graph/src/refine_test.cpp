@@ -142,7 +142,7 @@ TEST(RefineTrajectory, IdenticalCorridorsAreNotMerged) {
   const auto truth = drive({{1, 0}, {21.5, 0}, {21.5, 6}, {1, 6}});
   const auto odo = drifting_odometry(truth);
   RefineOptions o;
-  o.loop_search_radius = 9, o.loop_linear_window = 7, o.loop_branch_depth = 7, o.loop_min_gap = 30;
+  o.loop_max_window = 7, o.loop_min_gap = 30;
   RefineStats st;
   const auto out = refine_trajectory(odo, scans_of(w, truth), o, &st);
   EXPECT_GT(st.loop_closures_tested, 0u) << "corridor A must have been a candidate";

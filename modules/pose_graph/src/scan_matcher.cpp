@@ -20,11 +20,16 @@ void sort_desc(std::vector<Candidate>& c) {
 
 }  // namespace
 
-MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
-                               const mrpt::poses::CPose2D& guess, const SearchOptions& o) {
-  MatchResult best;
-  best.pose = guess;
-  if (points.empty() || pyramid.empty() || pyramid[0].empty()) return best;
+std::vector<MatchResult> correlative_search_top(const std::vector<LikelihoodGrid>& pyramid,
+                                                const std::vector<Point2>& points, const mrpt::poses::CPose2D& guess,
+                                                const SearchOptions& o, int n, double min_separation) {
+  std::vector<MatchResult> out;
+  if (points.empty() || pyramid.empty() || pyramid[0].empty() || n < 1) {
+    MatchResult r;
+    r.pose = guess;
+    out.push_back(r);
+    return out;
+  }
   const double res = pyramid[0].resolution();
   const int nt = std::max(0, static_cast<int>(std::ceil(o.linear_window / res)));
   const int nr = o.angular_step > 0 ? static_cast<int>(std::ceil(o.angular_window / o.angular_step)) : 0;
@@ -55,18 +60,32 @@ MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const
     return sum * inv_n;
   };
 
+  // The n best leaves at least min_separation apart (translation), best first.
+  std::vector<Candidate> best;
+  const double sep2 = (min_separation / res) * (min_separation / res);
+  auto offer = [&](const Candidate& c) {
+    for (auto& b : best) {
+      const double dx = b.tx - c.tx, dy = b.ty - c.ty;
+      if (dx * dx + dy * dy < sep2) {
+        if (c.score > b.score) b = c;
+        sort_desc(best);
+        return;
+      }
+    }
+    best.push_back(c);
+    sort_desc(best);
+    if (static_cast<int>(best.size()) > n) best.pop_back();
+  };
+  auto threshold = [&] { return static_cast<int>(best.size()) < n ? -1.0 : best.back().score; };
   // Level h bounds every translation in [tx, tx + 2^h) x [ty, ty + 2^h); the
   // prior is <= 1, so the bounds hold for the weighted score as well.
   const int top = static_cast<int>(pyramid.size()) - 1;
-  double best_score = -1;
-  Candidate winner{0, 0, 0, 0};
   std::function<void(std::vector<Candidate>&, int)> branch = [&](std::vector<Candidate>& cand, int h) {
     sort_desc(cand);
     for (const auto& c : cand) {
-      if (c.score <= best_score) return;
+      if (c.score <= threshold()) return;
       if (h == 0) {
-        const double s = c.score * prior(c.rot, c.tx, c.ty);
-        if (s > best_score) best_score = s, winner = c;
+        offer({c.score * prior(c.rot, c.tx, c.ty), c.rot, c.tx, c.ty});
         continue;
       }
       const int half = 1 << (h - 1);
@@ -86,10 +105,24 @@ MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const
     for (int ty = -nt; ty <= nt; ty += step)
       for (int tx = -nt; tx <= nt; tx += step) cand.push_back({score(pyramid[top], r, tx, ty), r, tx, ty});
   branch(cand, top);
-  best.pose = mrpt::poses::CPose2D(guess.x() + winner.tx * res, guess.y() + winner.ty * res,
-                                   guess.phi() + winner.rot * o.angular_step);
-  best.score = best_score;
-  return best;
+  for (const auto& w : best) {
+    MatchResult m;
+    m.pose = mrpt::poses::CPose2D(guess.x() + w.tx * res, guess.y() + w.ty * res, guess.phi() + w.rot * o.angular_step);
+    m.score = w.score;
+    out.push_back(m);
+  }
+  if (out.empty()) {
+    MatchResult r;
+    r.pose = guess;
+    r.score = -1;
+    out.push_back(r);
+  }
+  return out;
+}
+
+MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
+                               const mrpt::poses::CPose2D& guess, const SearchOptions& o) {
+  return correlative_search_top(pyramid, points, guess, o, 1, 0.0).front();
 }
 
 MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& points,
@@ -144,7 +177,7 @@ MatchResult refine_match(const LikelihoodGrid& grid, const std::vector<Point2>& 
     const double cn = evaluate(xn, nullptr, nullptr, &mean_n) + prior_cost(xn);
     if (cn < cost) {
       x = xn, cost = evaluate(x, &H, &g, &mean) + prior_cost(x), lambda = std::max(1e-7, lambda * 0.3);
-      if (step.head<2>().norm() < 1e-4 && std::abs(step[2]) < 1e-4) break;
+      if (step.head<2>().norm() < 1e-6 && std::abs(step[2]) < 1e-6) break;
     } else {
       lambda *= 10;
       if (lambda > 1e4) break;

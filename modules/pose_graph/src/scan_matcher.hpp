@@ -29,6 +29,13 @@ struct MatchResult {
 MatchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
                                const mrpt::poses::CPose2D& guess, const SearchOptions& options);
 
+/// The `n` best poses of the same search whose translations lie at least
+/// `min_separation` m apart (local maxima: a look-alike place and the true
+/// one), best first. n = 1 is correlative_search.
+std::vector<MatchResult> correlative_search_top(const std::vector<LikelihoodGrid>& pyramid,
+                                                const std::vector<Point2>& points, const mrpt::poses::CPose2D& guess,
+                                                const SearchOptions& options, int n, double min_separation);
+
 /// Soft pull towards a predicted pose (Cartographer's translation and
 /// rotation weights): adds (translation_weight |t - t_p|)^2 and
 /// (rotation_weight (phi - phi_p))^2 to the mean squared point residual, so

@@ -20,6 +20,10 @@ struct RefineOptions {
   double min_range = 0.10;               ///< m; shorter beams are ignored
   double max_range = 30.0;               ///< m; longer beams (and "no return" codes) are ignored
   double match_voxel = 0.10;             ///< m; scan points used for matching are thinned to this voxel
+  double match_range_margin = 2.0;       ///< m; matched points stop this much short of max_range (the map's reach)
+  double surface_max_gap = 4.0;          ///< m; map points: consecutive beams this close are joined into a surface (0: points only)
+  double surface_min_incidence = 0.05;   ///< rad; ... unless the join makes a smaller angle with the beam (a depth jump)
+  double surface_max_offset = 0.02;      ///< m; ... and only where it continues a neighbouring join's line this closely
   // Likelihood grids
   double grid_resolution = 0.05;         ///< m per cell of the matching grids
   double grid_sigma = 0.05;              ///< m; std-dev of the Gaussian around each map point
@@ -42,17 +46,31 @@ struct RefineOptions {
   int submap_keyframes = 20;             ///< keyframes per submap; submaps start every half of this
   // Loop closure
   int loop_every = 3;                    ///< search closures for every n-th keyframe
-  double loop_search_radius = 6.0;       ///< m; submap centres nearer than this are candidates
-  int loop_max_candidates = 3;           ///< nearest candidate submaps tried per keyframe
+  int loop_max_candidates = 3;           ///< submap searches per keyframe (the budget)
   int loop_min_gap = 60;                 ///< keyframes between the submap's last keyframe and the query
-  double loop_linear_window = 2.0;       ///< m; +- search around the current estimate
-  double loop_gate_xy = 0.5;             ///< m; the window is also limited to gate_xy + gate_per_m * path length
-  double loop_gate_per_m = 0.10;         ///< since the submap: larger corrections are implausible (look-alike places)
-  double loop_angular_window = 0.35;     ///< rad; +- search (~20 deg)
+  int loop_retry_keyframes = 8;          ///< a submap searched is not searched again for this many keyframes
+  // Search window: grows with the path length D between submap and keyframe along the graph.
+  double loop_window_xy = 0.5;           ///< m; +- at D = 0 ...
+  double loop_window_per_m = 0.025;      ///< ... plus this per metre of D ...
+  double loop_max_window = 30.0;         ///< m; ... up to this
+  double loop_angular_window = 0.1;      ///< rad; +- at D = 0 ...
+  double loop_angular_window_per_m = 0.002;  ///< rad per m of D ...
+  double loop_max_angular_window = 0.6;  ///< rad; ... up to this
+  double loop_overlap_radius = 3.0;      ///< m; the keyframe must come this close to the submap's centre (+ window)
   double loop_angular_step = 0.0175;     ///< rad
-  int loop_branch_depth = 6;             ///< branch-and-bound levels (top step 2^depth cells)
+  double loop_grid_resolution = 0.10;    ///< m; coarse grids the branch and bound searches
+  double loop_grid_sigma = 0.10;         ///< m
+  double loop_fine_sigma = 0.05;         ///< m; the sub-cell fit and the score use grid_resolution cells with this sigma
+  int loop_branch_depth = 6;             ///< branch-and-bound levels (top step 2^depth coarse cells)
   int loop_cached_submaps = 24;          ///< submap grids kept in memory (rebuilt when needed again)
-  double loop_min_score = 0.55;          ///< mean likelihood of the scan points to accept a closure
+  double loop_min_coarse_score = 0.4;    ///< coarse matches below this are not refined
+  int loop_match_candidates = 4;         ///< distinct coarse matches fitted per search
+  double loop_match_separation = 1.0;    ///< m; ... at least this far apart
+  double loop_ambiguity_margin = 0.05;   ///< a second place fitting within this of the best makes a match ambiguous
+  double loop_min_score = 0.55;          ///< mean likelihood of the scan points to accept a closure (window <= 1 m) ...
+  double loop_min_score_wide = 0.80;     ///< ... rising to this for windows of 5 m and more (more look-alikes inside)
+  double loop_max_conflict = 0.005;      ///< share of beams newly contradicting free space that rejects a closure (1: no check)
+  int loop_conflict_keyframes = 10;      ///< the query's recent keyframes checked against the submap
   double loop_min_eigen_ratio = 0.10;    ///< min/max eigenvalue of the translation information (rejects corridors)
   int loop_confirm_keyframes = 20;       ///< a closure needs a consistent second one within this many keyframes
   double loop_confirm_xy = 0.25;         ///< m; agreement required between the two
@@ -85,6 +103,7 @@ struct RefineStats {
   std::size_t loop_closures_tested = 0;   ///< candidate (keyframe, submap) matches run
   std::size_t loop_closures_accepted = 0; ///< passed score and degeneracy checks
   std::size_t loop_closures_rejected = 0; ///< later dropped as inconsistent with the graph
+  std::size_t loop_closures_conflicting = 0;  ///< matched, but contradicting the submap's free space
   std::size_t optimizations = 0;
   double seconds = 0;                     ///< wall time of refine_trajectory, of which:
   double seconds_sequential = 0, seconds_loops = 0, seconds_optimize = 0, seconds_non_keyframes = 0;
