@@ -391,12 +391,38 @@ class Refiner {
     struct Candidate {
       int submap;
       double window, angular_window, priority;
+      bool hypothesis = false;
+      CPose2D guess;  // keyframe k in the submap's frame
     };
     std::vector<Candidate> cand;
+    // A closure waiting for confirmation predicts where keyframe k sits in the
+    // old map (through the sequential motion since): the old submaps there
+    // are searched first, in a small window. Closures are confirmed by the
+    // ones that follow, and a small window holds few look-alikes.
+    for (const auto& p : candidates_) {
+      if (p.active || k - p.to > o_.loop_confirm_keyframes) continue;
+      const CPose2D h = (est_[p.from] + p.z) + (est_[k] - est_[p.to]);
+      for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
+        const Submap& m = submaps_[s];
+        if (m.last > k - o_.loop_min_gap) continue;
+        const auto c = est_[m.first] + mrpt::math::TPoint2D(m.centre.x, m.centre.y);
+        const double gap = std::hypot(c.x - h.x(), c.y - h.y());
+        if (gap > o_.loop_overlap_radius) continue;
+        const bool dup = std::any_of(cand.begin(), cand.end(), [&](const Candidate& x) { return x.submap == s; });
+        if (dup) continue;
+        Candidate x;
+        x.submap = s, x.hypothesis = true, x.guess = h - est_[m.first];
+        x.window = o_.loop_window_xy + 0.01 * (travel_[k] - travel_[p.to]);
+        x.angular_window = o_.loop_angular_window;
+        x.priority = -1.0 + gap / (o_.loop_overlap_radius + 1);
+        cand.push_back(x);
+      }
+    }
     for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
       const Submap& m = submaps_[s];
       if (m.last > k - o_.loop_min_gap) continue;
       if (k - tried_[s] < o_.loop_retry_keyframes) continue;
+      if (std::any_of(cand.begin(), cand.end(), [&](const Candidate& x) { return x.submap == s; })) continue;
       double d = std::numeric_limits<double>::infinity();
       for (int j = m.first; j <= m.last; ++j) d = std::min(d, dist[j]);
       const double D = std::min(d, max_d);
@@ -405,7 +431,10 @@ class Refiner {
       const auto c = est_[m.first] + mrpt::math::TPoint2D(m.centre.x, m.centre.y);
       const double gap = std::hypot(c.x - est_[k].x(), c.y - est_[k].y());
       if (gap > w + o_.loop_overlap_radius) continue;
-      cand.push_back({s, w, aw, attempts_[s] + gap / (w + o_.loop_overlap_radius)});
+      Candidate x;
+      x.submap = s, x.window = w, x.angular_window = aw, x.priority = attempts_[s] + gap / (w + o_.loop_overlap_radius);
+      x.guess = est_[k] - est_[m.first];
+      cand.push_back(x);
     }
     if (!debug_gt_.empty() && k % 40 == 0) {
       // Which old submaps truly overlap this keyframe, and were they candidates?
@@ -434,7 +463,10 @@ class Refiner {
     if (static_cast<int>(cand.size()) > o_.loop_max_candidates) cand.resize(std::max(0, o_.loop_max_candidates));
     if (cand.empty()) return false;
     std::vector<int> ids;
-    for (const auto& c : cand) ids.push_back(c.submap), tried_[c.submap] = k, ++attempts_[c.submap];
+    for (const auto& c : cand) {
+      ids.push_back(c.submap);
+      if (!c.hypothesis) tried_[c.submap] = k, ++attempts_[c.submap];
+    }
     ensure_pyramids(ids);
     std::vector<MatchResult> res(cand.size());
     std::vector<int> ambiguous(cand.size(), 0);
@@ -444,7 +476,7 @@ class Refiner {
       so.linear_window = cand[i].window;
       so.angular_window = cand[i].angular_window;
       so.angular_step = o_.loop_angular_step;
-      const CPose2D guess = est_[k] - est_[m.first];
+      const CPose2D guess = cand[i].guess;
       // The best few distinct coarse matches, each fitted on the fine grid:
       // in a ward of look-alike rooms the coarse winner is often the wrong room.
       const auto top = correlative_search_top(*m.pyramid, kf_[k].match_points, guess, so, o_.loop_match_candidates,
@@ -481,13 +513,13 @@ class Refiner {
       for (std::size_t i = 0; i < cand.size(); ++i) {
         const Submap& m = submaps_[cand[i].submap];
         const CPose2D truth = debug_gt_[kf_[k].scan] - debug_gt_[kf_[m.first].scan];
-        const CPose2D guess = est_[k] - est_[m.first];
+        const CPose2D guess = cand[i].guess;
         const CPose2D err = (-truth) + res[i].pose, gerr = (-truth) + guess;
         const auto tbox = reach(kf_[k].match_points, truth, 0.5);
         const LikelihoodGrid tfine(m.points, o_.grid_resolution, o_.loop_fine_sigma, tbox.data());
         const MatchResult tf = refine_match(tfine, kf_[k].match_points, truth);
         std::fprintf(stderr, "TRUTHFIT k %d s %d score %.3f moved %.3f\n", k, cand[i].submap, tf.score, (tf.pose - truth).norm());
-        std::fprintf(stderr, "LOOP k %d s %d w %.1f aw %.2f guess_err %.2f %.3f score %.3f eig %.2f err %.2f %.3f amb %d\n", k,
+        std::fprintf(stderr, "LOOP%s k %d s %d w %.1f aw %.2f guess_err %.2f %.3f score %.3f eig %.2f err %.2f %.3f amb %d\n", cand[i].hypothesis ? "H" : "", k,
                      cand[i].submap, cand[i].window, cand[i].angular_window, gerr.norm(), gerr.phi(), res[i].score,
                      res[i].eigen_ratio, err.norm(), err.phi(), ambiguous[i]);
       }
