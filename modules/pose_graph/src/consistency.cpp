@@ -73,57 +73,95 @@ void trace(double x0, double y0, double x1, double y1, double res, F fn) {
 
 }  // namespace
 
-ConsistencyReport score_consistency(const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>& scans,
-                                    const std::vector<mrpt::poses::CPose2D>& poses, const ConsistencyOptions& o) {
-  if (scans.size() != poses.size())
-    throw std::invalid_argument("score_consistency: " + std::to_string(scans.size()) + " scans but " +
-                                std::to_string(poses.size()) + " poses");
-  if (!(o.resolution > 0)) throw std::invalid_argument("score_consistency: resolution must be positive");
+namespace {
+
+using ScanPtr = mrpt::obs::CObservation2DRangeScan::ConstPtr;
+
+void add_rays(EvidenceGrid& grid, const ScanPtr& scan, const mrpt::poses::CPose2D& pose, const ConsistencyOptions& o) {
   const double res = o.resolution;
-  auto cell = [res](double v) { return static_cast<std::int64_t>(std::floor(v / res)); };
-  EvidenceGrid grid;
-  for (std::size_t s = 0; s < scans.size(); ++s) {
-    if (!scans[s]) continue;
-    for_each_beam(*scans[s], poses[s], o, [&](const Beam& b) {
-      trace(b.x0, b.y0, b.x1, b.y1, res, [&](std::int64_t i, std::int64_t j) { ++grid.at(i, j).passes; });
-      ++grid.at(cell(b.x1), cell(b.y1)).hits;
-    });
-  }
+  for_each_beam(*scan, pose, o, [&](const Beam& b) {
+    trace(b.x0, b.y0, b.x1, b.y1, res, [&](std::int64_t i, std::int64_t j) { ++grid.at(i, j).passes; });
+    ++grid.at(static_cast<std::int64_t>(std::floor(b.x1 / res)), static_cast<std::int64_t>(std::floor(b.y1 / res))).hits;
+  });
+}
+
+struct Tally {
+  std::size_t beams = 0, on_free = 0, agree = 0;
+};
+
+/// Beams of one scan that end in free space of `grid` (whole 3 x 3
+/// neighbourhood free: a beam grazing a wall ends in cells neighbouring
+/// rays cross, yet the wall's other cells hold hits) and next to occupied cells.
+Tally tally(const EvidenceGrid& grid, const ScanPtr& scan, const mrpt::poses::CPose2D& pose, const ConsistencyOptions& o) {
+  const double res = o.resolution;
   auto is_free = [&](const EvidenceGrid::Cell* c) {
     return c && c->passes * o.miss_weight > c->hits * o.hit_weight + o.free_margin;
   };
   auto is_occupied = [&](const EvidenceGrid::Cell* c) { return c && c->hits * o.hit_weight > c->passes * o.miss_weight; };
+  Tally t;
+  for_each_beam(*scan, pose, o, [&](const Beam& b) {
+    const auto i = static_cast<std::int64_t>(std::floor(b.x1 / res)), j = static_cast<std::int64_t>(std::floor(b.y1 / res));
+    ++t.beams;
+    bool free = true, occ = false;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const auto* c = grid.find(i + di, j + dj);
+        free = free && is_free(c);
+        occ = occ || is_occupied(c);
+      }
+    t.on_free += free;
+    t.agree += occ;
+  });
+  return t;
+}
+
+}  // namespace
+
+ConsistencyReport score_consistency(const std::vector<ScanPtr>& scans, const std::vector<mrpt::poses::CPose2D>& poses,
+                                    const ConsistencyOptions& o) {
+  if (scans.size() != poses.size())
+    throw std::invalid_argument("score_consistency: " + std::to_string(scans.size()) + " scans but " +
+                                std::to_string(poses.size()) + " poses");
+  if (!(o.resolution > 0)) throw std::invalid_argument("score_consistency: resolution must be positive");
+  EvidenceGrid grid;
+  for (std::size_t s = 0; s < scans.size(); ++s)
+    if (scans[s]) add_rays(grid, scans[s], poses[s], o);
   ConsistencyReport r;
   std::size_t on_free = 0, agree = 0;
   std::vector<ScanConsistency> per_scan;
   const std::size_t stride = static_cast<std::size_t>(std::max(1, o.scan_stride));
   for (std::size_t s = 0; s < scans.size(); s += stride) {
     if (!scans[s]) continue;
-    std::size_t n = 0, f = 0;
-    for_each_beam(*scans[s], poses[s], o, [&](const Beam& b) {
-      const std::int64_t i = cell(b.x1), j = cell(b.y1);
-      ++n;
-      // Free means the whole 3 x 3 neighbourhood: a beam grazing a wall ends in
-      // cells that neighbouring rays cross, yet the wall's other cells hold hits.
-      bool free = true;
-      for (int dj = -1; dj <= 1 && free; ++dj)
-        for (int di = -1; di <= 1 && free; ++di) free = is_free(grid.find(i + di, j + dj));
-      f += free;
-      bool occ = false;
-      for (int dj = -1; dj <= 1 && !occ; ++dj)
-        for (int di = -1; di <= 1 && !occ; ++di) occ = is_occupied(grid.find(i + di, j + dj));
-      agree += occ;
-    });
-    r.beams += n;
-    on_free += f;
-    if (n > 0) per_scan.push_back({s, static_cast<double>(f) / static_cast<double>(n)});
+    const Tally t = tally(grid, scans[s], poses[s], o);
+    r.beams += t.beams, on_free += t.on_free, agree += t.agree;
+    if (t.beams > 0) per_scan.push_back({s, static_cast<double>(t.on_free) / static_cast<double>(t.beams)});
   }
   if (r.beams > 0) {
     r.free_share = static_cast<double>(on_free) / static_cast<double>(r.beams);
     r.agreement = static_cast<double>(agree) / static_cast<double>(r.beams);
   }
+  // Local stretches: each scored against its own map only.
+  if (o.local_travel > 0 && r.beams > 0) {
+    std::size_t local_free = 0, local_beams = 0;
+    std::size_t a = 0;
+    while (a < scans.size()) {
+      std::size_t b = a + 1;
+      double travel = 0;
+      while (b < scans.size() && travel < o.local_travel) travel += poses[b].distanceTo(poses[b - 1]), ++b;
+      EvidenceGrid local;
+      for (std::size_t s = a; s < b; ++s)
+        if (scans[s]) add_rays(local, scans[s], poses[s], o);
+      for (std::size_t s = a; s < b; ++s) {
+        if (!scans[s] || s % stride != 0) continue;
+        const Tally t = tally(local, scans[s], poses[s], o);
+        local_free += t.on_free, local_beams += t.beams;
+      }
+      a = b;
+    }
+    if (local_beams > 0) r.local_free_share = static_cast<double>(local_free) / static_cast<double>(local_beams);
+  }
   std::stable_sort(per_scan.begin(), per_scan.end(),
-                   [](const ScanConsistency& a, const ScanConsistency& b) { return a.free_share > b.free_share; });
+                   [](const ScanConsistency& x, const ScanConsistency& y) { return x.free_share > y.free_share; });
   per_scan.resize(std::min(per_scan.size(), o.worst_scans));
   r.worst = std::move(per_scan);
   return r;

@@ -33,7 +33,10 @@ TEST(Consistency, AMisplacedRevisitPutsWallsOnFreeSpace) {
   const auto drift = score_consistency(scans, drifting_odometry(truth));
   std::cout << "[ figures  ] free share: true " << good.free_share << ", misplaced revisit " << bad.free_share
             << ", drifting odometry " << drift.free_share << "; agreement " << good.agreement << ", " << bad.agreement
-            << ", " << drift.agreement << "\n";
+            << ", " << drift.agreement << "; excess over local " << good.excess() << ", " << bad.excess() << ", "
+            << drift.excess() << "\n";
+  EXPECT_LT(good.excess(), 0.005);
+  EXPECT_GT(bad.excess(), 0.05) << "the misplaced revisit contradicts an earlier stretch, not its own";
   EXPECT_GT(drift.free_share, 0.03);
   EXPECT_LT(drift.agreement, good.agreement);
 }

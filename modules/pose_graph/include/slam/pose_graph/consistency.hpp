@@ -19,6 +19,11 @@ struct ConsistencyOptions {
   /// ends in free space when its cell and the 8 around it are free.
   double hit_weight = 0.85, miss_weight = 0.4, free_margin = 1.4;
   std::size_t worst_scans = 5;  ///< how many of the least consistent scans to list
+  /// The same share within stretches of this much travel (each stretch its
+  /// own map): what the scans contradict locally (moving people, glass,
+  /// noise). The excess over it is what distant parts of the trajectory
+  /// contradict: a misplaced revisit. 0 = no local scoring.
+  double local_travel = 20.0;
 };
 
 struct ScanConsistency {
@@ -34,6 +39,10 @@ struct ConsistencyReport {
   std::size_t beams = 0;          ///< scored beam end points
   double free_share = 0;          ///< share of them ending in free space of the map
   double agreement = 0;           ///< share ending in (or next to) an occupied cell
+  double local_free_share = 0;    ///< the share against maps of local_travel stretches alone
+  /// free_share - local_free_share: contradictions between distant parts
+  /// of the trajectory, the sign of a map that does not close.
+  double excess() const { return free_share - local_free_share; }
   std::vector<ScanConsistency> worst;  ///< least consistent scans, worst first
 };
 
