@@ -140,7 +140,7 @@ void Pipeline::run() {
   auto t0 = Clock::now();
   io::SensorLog log = load_log(c);
   clip(log, c.input.max_seconds);
-  stages.field("load_s", seconds_since(t0));
+  stages.field("peak_after_load_mib", peak_rss_mib()); stages.field("load_s", seconds_since(t0));
 
   // Odometry. Poses are reported at every lidar stamp, or every encoder stamp
   // without lidar; dead_reckoning holds the odometry pose at each of those stamps.
@@ -178,7 +178,7 @@ void Pipeline::run() {
   if (run_slam) {
     slam = run_slam_stage(c.slam, c.motion_noise, log, dead_reckoning, c.output.dir, c.quiet);
     estimate = slam.trajectory;
-    stages.field("slam_s", slam.seconds);
+    stages.field("peak_after_slam_mib", peak_rss_mib()); stages.field("slam_s", slam.seconds);
   }
   RefineStageResult refined;
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
@@ -187,7 +187,7 @@ void Pipeline::run() {
     io::write_tum(c.output.dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
     refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
     estimate = refined.trajectory;
-    stages.field("refine_s", refined.seconds);
+    stages.field("peak_after_refine_mib", peak_rss_mib()); stages.field("refine_s", refined.seconds);
     // The filter's map belongs to its own trajectory: rebuild it on the refined one.
     const auto t_map = Clock::now();
     std::vector<mrpt::poses::CPose2D> poses;
@@ -195,7 +195,7 @@ void Pipeline::run() {
     const auto& f = c.slam.filter;
     const auto map = rbpf::map_from_trajectory(log.scans, poses, f.map, f.match, f.update_distance, f.update_angle);
     slam.map_geo = write_map_outputs(c.output.dir, map, dead_reckoning, estimate);
-    stages.field("refined_map_s", seconds_since(t_map));
+    stages.field("peak_after_refined_map_mib", peak_rss_mib()); stages.field("refined_map_s", seconds_since(t_map));
   }
 
   // Outputs.
@@ -214,7 +214,7 @@ void Pipeline::run() {
     io::draw_polylines(img, geo, lines);
     io::write_color_png(dir + "path.png", img);
   }
-  stages.field("outputs_s", seconds_since(t0));
+  stages.field("peak_after_outputs_mib", peak_rss_mib()); stages.field("outputs_s", seconds_since(t0));
 
   // Texture: needs the final trajectory. Given the occupancy map's GeoRef (nullptr: none yet), the
   // texture is aligned with it cell for cell; otherwise it fits its own grid to the trajectory.

@@ -30,7 +30,9 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "surface_min_incidence", &g.surface_min_incidence, "rad; joins at a smaller angle to the beam are depth jumps.");
   t.add("refine", "surface_max_offset", &g.surface_max_offset, "m; joins must continue a neighbouring join's line this closely.");
   t.add("refine", "grid_sigma", &g.grid_sigma, "m; std-dev of the Gaussian around each map point.");
-  t.add("refine", "local_map_keyframes", &g.local_map_keyframes, "Previous keyframes forming the local map.");
+  t.add("refine", "local_map_m", &g.local_map_m, "m; previous keyframes within this much travel form the local map ...");
+  t.add("refine", "local_map_min_keyframes", &g.local_map_min_keyframes, "... at least this many ...");
+  t.add("refine", "local_map_keyframes", &g.local_map_keyframes, "... at most this many.");
   t.add("refine", "local_linear_window", &g.local_linear_window, "m; +- sequential search around the prediction.");
   t.add("refine", "local_angular_window", &g.local_angular_window, "rad; +- sequential search.");
   t.add("refine", "local_angular_step", &g.local_angular_step, "rad; angular step of the sequential search.");
@@ -39,11 +41,14 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "local_prior_linear_sigma_odometry", &g.local_prior_linear_sigma_odometry,
         "m; the same where the odometry predicts the motion (see odometry_agreement_xy).");
   t.add("refine", "local_min_score", &g.local_min_score, "Below this match score, fall back to the odometry increment.");
-  t.add("refine", "submap_keyframes", &g.submap_keyframes, "Keyframes per loop-closure submap.");
-  t.add("refine", "loop_every", &g.loop_every, "Search closures for every n-th keyframe.");
+  t.add("refine", "submap_length", &g.submap_length, "m of travel per loop-closure submap (they start every half of it).");
+  t.add("refine", "submap_keyframes", &g.submap_keyframes, "At most this many keyframes per submap.");
+  t.add("refine", "loop_every_m", &g.loop_every_m, "m; search closures every this much travel ...");
+  t.add("refine", "loop_every", &g.loop_every, "... or every this many keyframes.");
   t.add("refine", "loop_max_candidates", &g.loop_max_candidates, "Nearest candidate submaps tried per keyframe.");
-  t.add("refine", "loop_min_gap", &g.loop_min_gap, "Keyframes between a submap's end and the query.");
-  t.add("refine", "loop_retry_keyframes", &g.loop_retry_keyframes, "A submap searched is not searched again for this many keyframes.");
+  t.add("refine", "loop_min_gap_m", &g.loop_min_gap_m, "m of travel between a submap's end and the query ...");
+  t.add("refine", "loop_min_gap", &g.loop_min_gap, "... and at least this many keyframes.");
+  t.add("refine", "loop_retry_m", &g.loop_retry_m, "m; a submap searched is not searched again before this much travel.");
   t.add("refine", "loop_window_xy", &g.loop_window_xy, "m; closure search window +- at no path length between submap and keyframe ...");
   t.add("refine", "loop_window_per_m", &g.loop_window_per_m, "... plus this per metre of path length along the graph ...");
   t.add("refine", "loop_max_window", &g.loop_max_window, "m; ... up to this.");
@@ -62,7 +67,7 @@ void bind_refine_options(OptionTable& t, RefineStageOptions& o) {
   t.add("refine", "loop_cached_submaps", &g.loop_cached_submaps, "Submap grids kept in memory.");
   t.add("refine", "loop_min_score", &g.loop_min_score, "Mean likelihood of the scan points to accept a closure.");
   t.add("refine", "loop_min_eigen_ratio", &g.loop_min_eigen_ratio, "Rejects closures in featureless corridors.");
-  t.add("refine", "loop_confirm_keyframes", &g.loop_confirm_keyframes, "A closure needs a consistent second one within this many keyframes.");
+  t.add("refine", "loop_confirm_m", &g.loop_confirm_m, "m; a closure needs a consistent second one within this much travel.");
   t.add("refine", "loop_confirm_xy", &g.loop_confirm_xy, "m; agreement required between the two closures.");
   t.add("refine", "loop_confirm_phi", &g.loop_confirm_phi, "rad; agreement required between the two closures.");
   t.add("refine", "sequential_sigma_xy", &g.sequential_sigma_xy, "m; sequential edge std-dev.");

@@ -38,7 +38,7 @@ std::map<std::string, std::function<void(RefineOptions&, double)>> option_table(
   SLAM_OPT(local_prior_linear_sigma); SLAM_OPT(local_prior_angular_sigma); SLAM_OPT(local_min_score);
   SLAM_OPT(submap_keyframes); SLAM_OPT(loop_every); SLAM_OPT(loop_max_candidates);
   SLAM_OPT(loop_min_gap); SLAM_OPT(loop_angular_window); SLAM_OPT(loop_angular_step);
-  SLAM_OPT(loop_branch_depth); SLAM_OPT(loop_confirm_keyframes); SLAM_OPT(loop_confirm_xy); SLAM_OPT(loop_confirm_phi); SLAM_OPT(loop_cached_submaps); SLAM_OPT(loop_min_score); SLAM_OPT(loop_min_eigen_ratio); SLAM_OPT(sequential_sigma_xy);
+  SLAM_OPT(loop_branch_depth); SLAM_OPT(loop_confirm_m); SLAM_OPT(loop_confirm_xy); SLAM_OPT(loop_confirm_phi); SLAM_OPT(loop_cached_submaps); SLAM_OPT(loop_min_score); SLAM_OPT(loop_min_eigen_ratio); SLAM_OPT(sequential_sigma_xy);
   SLAM_OPT(sequential_sigma_phi); SLAM_OPT(odometry_sigma_xy); SLAM_OPT(odometry_sigma_phi); SLAM_OPT(loop_sigma_xy);
   SLAM_OPT(loop_sigma_phi); SLAM_OPT(outlier_xy); SLAM_OPT(outlier_phi); SLAM_OPT(optimize_every);
   SLAM_OPT(optimizer_iterations); SLAM_OPT(optimize_growth); SLAM_OPT(final_optimizer_iterations); SLAM_OPT(refine_non_keyframes); SLAM_OPT(threads);

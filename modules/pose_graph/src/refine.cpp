@@ -198,7 +198,11 @@ class Refiner {
       timed(st_.seconds_sequential, [&] { add_sequential(k); });
       maybe_add_submap(k);
       timed(st_.seconds_loops, [&] {
-        if (k % std::max(1, o_.loop_every) == 0 && search_loops(k)) pending = true;
+        // Search every loop_every_m of travel (at least every loop_every keyframes, for turns on the spot).
+        if ((travel_[k] - last_query_travel_ >= o_.loop_every_m || k - last_query_ >= o_.loop_every)) {
+          last_query_travel_ = travel_[k], last_query_ = k;
+          if (search_loops(k)) pending = true;
+        }
       });
       // Optimising costs O(graph size): the interval grows with the graph.
       const int interval = std::max(o_.optimize_every, static_cast<int>(o_.optimize_growth * k));
@@ -296,7 +300,7 @@ class Refiner {
       guesses.push_back({by_estimate, false});
     // Local map in the world frame (frame of keyframe k-1 would do equally).
     std::vector<Point2> pts;
-    for (int j = std::max(0, k - o_.local_map_keyframes); j < k; ++j) append_transformed(kf_[j].map_points, est_[j], pts);
+    for (int j = local_map_start(k); j < k; ++j) append_transformed(kf_[j].map_points, est_[j], pts);
     // Only the part of the map the scan can reach within the window (speed).
     auto box = reach(kf_[k].match_points, guesses[0].pose, o_.local_linear_window + 1.0);
     for (const auto& g : guesses) {
@@ -334,22 +338,43 @@ class Refiner {
     ++(ok ? st_.sequential_edges : st_.odometry_edges);
   }
 
+  /// First keyframe of the local map for keyframe k: those within
+  /// local_map_m of travel before it, at least local_map_min_keyframes and at
+  /// most local_map_keyframes of them.
+  int local_map_start(int k) const {
+    int j = k - 1;
+    while (j > 0 && k - j < o_.local_map_keyframes &&
+           (k - j < o_.local_map_min_keyframes || travel_[k - 1] - travel_[j - 1] <= o_.local_map_m))
+      --j;
+    return std::max(0, j);
+  }
+
+  /// Submaps span submap_length of travel (at most submap_keyframes
+  /// keyframes) and start every half of that, so consecutive ones overlap.
   void maybe_add_submap(int k) {
-    const int size = std::max(2, o_.submap_keyframes), stride = std::max(1, size / 2);
-    const int first = k + 1 - size;
-    if (first < 0 || first % stride != 0) return;
-    Submap s;
-    s.first = first, s.last = k;
-    const CPose2D inv = -est_[first];
-    for (int j = first; j <= k; ++j) {
-      const CPose2D p = inv + est_[j];
-      append_transformed(kf_[j].map_points, p, s.points);
-      s.centre.x += p.x() / (k - first + 1), s.centre.y += p.y() / (k - first + 1);
+    if (open_.empty() || travel_[k] - travel_[open_.back()] >= o_.submap_length / 2) open_.push_back(k);
+    while (!open_.empty()) {
+      const int first = open_.front();
+      if (travel_[k] - travel_[first] < o_.submap_length && k - first + 1 < o_.submap_keyframes) break;
+      open_.pop_front();
+      Submap s;
+      s.first = first, s.last = k;
+      const CPose2D inv = -est_[first];
+      for (int j = first; j <= k; ++j) {
+        const CPose2D p = inv + est_[j];
+        append_transformed(kf_[j].map_points, p, s.points);
+        s.centre.x += p.x() / (k - first + 1), s.centre.y += p.y() / (k - first + 1);
+      }
+      submaps_.push_back(std::move(s));
+      tried_travel_.push_back(-1e300);
+      attempts_.push_back(0);
+      st_.submaps = submaps_.size();
     }
-    submaps_.push_back(std::move(s));
-    tried_.push_back(std::numeric_limits<int>::min() / 2);
-    attempts_.push_back(0);
-    st_.submaps = submaps_.size();
+  }
+
+  /// Is submap m old enough to close a loop with keyframe k?
+  bool old_enough(const Submap& m, int k) const {
+    return k - m.last >= o_.loop_min_gap && travel_[k] - travel_[m.last] >= o_.loop_min_gap_m;
   }
 
   /// Path length from keyframe k to every keyframe along the graph's edges
@@ -400,11 +425,11 @@ class Refiner {
     // are searched first, in a small window. Closures are confirmed by the
     // ones that follow, and a small window holds few look-alikes.
     for (const auto& p : candidates_) {
-      if (p.active || k - p.to > o_.loop_confirm_keyframes) continue;
+      if (p.active || travel_[k] - travel_[p.to] > o_.loop_confirm_m) continue;
       const CPose2D h = (est_[p.from] + p.z) + (est_[k] - est_[p.to]);
       for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
         const Submap& m = submaps_[s];
-        if (m.last > k - o_.loop_min_gap) continue;
+        if (!old_enough(m, k)) continue;
         const auto c = est_[m.first] + mrpt::math::TPoint2D(m.centre.x, m.centre.y);
         const double gap = std::hypot(c.x - h.x(), c.y - h.y());
         if (gap > o_.loop_overlap_radius) continue;
@@ -420,8 +445,8 @@ class Refiner {
     }
     for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
       const Submap& m = submaps_[s];
-      if (m.last > k - o_.loop_min_gap) continue;
-      if (k - tried_[s] < o_.loop_retry_keyframes) continue;
+      if (!old_enough(m, k)) continue;
+      if (travel_[k] - tried_travel_[s] < o_.loop_retry_m) continue;
       if (std::any_of(cand.begin(), cand.end(), [&](const Candidate& x) { return x.submap == s; })) continue;
       double d = std::numeric_limits<double>::infinity();
       for (int j = m.first; j <= m.last; ++j) d = std::min(d, dist[j]);
@@ -441,7 +466,7 @@ class Refiner {
       std::vector<std::pair<double, int>> truthfit;
       for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
         const Submap& m = submaps_[s];
-        if (m.last > k - o_.loop_min_gap) continue;
+        if (!old_enough(m, k)) continue;
         const CPose2D truth = debug_gt_[kf_[k].scan] - debug_gt_[kf_[m.first].scan];
         if (truth.norm() > 30) continue;
         const auto tbox = reach(kf_[k].match_points, truth, 0.5);
@@ -460,12 +485,17 @@ class Refiner {
       std::fprintf(stderr, "\n");
     }
     std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.priority < b.priority; });
-    if (static_cast<int>(cand.size()) > o_.loop_max_candidates) cand.resize(std::max(0, o_.loop_max_candidates));
+    // The budget is per metre travelled: a log with a scan every metre gets
+    // as many searches per metre as one with a keyframe every 0.15 m.
+    const double since = std::clamp((travel_[k] - budget_travel_) / o_.loop_every_m, 1.0, 3.0);
+    budget_travel_ = travel_[k];
+    const int budget = std::max(1, static_cast<int>(std::lround(o_.loop_max_candidates * since)));
+    if (static_cast<int>(cand.size()) > budget) cand.resize(budget);
     if (cand.empty()) return false;
     std::vector<int> ids;
     for (const auto& c : cand) {
       ids.push_back(c.submap);
-      if (!c.hypothesis) tried_[c.submap] = k, ++attempts_[c.submap];
+      if (!c.hypothesis) tried_travel_[c.submap] = travel_[k], ++attempts_[c.submap];
     }
     ensure_pyramids(ids);
     std::vector<MatchResult> res(cand.size());
@@ -530,7 +560,11 @@ class Refiner {
       const double wide = std::clamp((cand[i].window - 1.0) / 4.0, 0.0, 1.0);
       const double min_score = o_.loop_min_score + wide * (o_.loop_min_score_wide - o_.loop_min_score);
       if (res[i].score < min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio || ambiguous[i]) continue;
-      if (o_.loop_max_conflict < 1 && conflict(cand[i].submap, k, res[i].pose) > o_.loop_max_conflict) {
+      // A closure found in a wide window must not contradict the old map's free
+      // space at all; one confirming a pending closure in a small window (few
+      // look-alikes in it) may, a little (people, doors, noise).
+      const double max_conflict = wide > 0 ? o_.loop_max_conflict : o_.loop_max_conflict_confirming;
+      if (max_conflict < 1 && conflict(cand[i].submap, k, res[i].pose) > max_conflict) {
         ++st_.loop_closures_conflicting;
         continue;
       }
@@ -553,7 +587,7 @@ class Refiner {
     std::vector<CPose2D> pa, pb;
     for (int j = m.first; j <= m.last; ++j) a.push_back((*scans_)[kf_[j].scan]), pa.push_back(est_[j]);
     const CPose2D at_k = est_[m.first] + z;  // where the closure puts keyframe k, world frame of the submap's estimate
-    for (int j = std::max(0, k - o_.loop_conflict_keyframes); j <= k; ++j)
+    for (int j = local_map_start(k); j <= k; ++j)
       b.push_back((*scans_)[kf_[j].scan]), pb.push_back(at_k + (est_[j] - est_[k]));
     ConsistencyOptions co;
     co.resolution = 0.05;
@@ -575,7 +609,7 @@ class Refiner {
   /// keyframe, predicts the same pose for it (through the sequential motion in
   /// between): one good-looking match alone is too often a look-alike place.
   bool confirm(const Edge& c) {
-    const auto too_old = [&](const Edge& p) { return c.to - p.to > o_.loop_confirm_keyframes; };
+    const auto too_old = [&](const Edge& p) { return travel_[c.to] - travel_[p.to] > o_.loop_confirm_m; };
     candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(), too_old), candidates_.end());
     const CPose2D via_c = est_[c.from] + c.z;
     bool accepted = false;
@@ -746,7 +780,11 @@ class Refiner {
   std::vector<Submap> submaps_;
   std::vector<Edge> candidates_;  // recent closures that passed the match checks
   std::deque<int> cache_;  // submaps holding a pyramid, least recently used first
-  std::vector<int> tried_;     // per submap: the keyframe that last searched it
+  std::deque<int> open_;       // first keyframes of submaps still growing
+  double last_query_travel_ = -1e300;
+  int last_query_ = -1000000;
+  std::vector<double> tried_travel_;  // per submap: path length at its last search
+  double budget_travel_ = 0;          // path length at the last loop search
  public:
   std::vector<CPose2D> debug_gt_;
   void debug_accept(const Edge& e) const {

@@ -28,7 +28,9 @@ struct RefineOptions {
   double grid_resolution = 0.05;         ///< m per cell of the matching grids
   double grid_sigma = 0.05;              ///< m; std-dev of the Gaussian around each map point
   // Sequential (scan to local map) matching
-  int local_map_keyframes = 10;          ///< previous keyframes forming the local map
+  double local_map_m = 2.0;              ///< m; previous keyframes within this much travel form the local map ...
+  int local_map_min_keyframes = 3;       ///< ... at least this many ...
+  int local_map_keyframes = 30;          ///< ... at most this many
   double local_linear_window = 0.30;     ///< m; +- search around the odometry prediction
   double local_angular_window = 0.26;    ///< rad; +- search (~15 deg)
   double local_angular_step = 0.0175;    ///< rad (~1 deg; the sub-cell refinement does the rest)
@@ -43,12 +45,15 @@ struct RefineOptions {
   double irregular_stamp_fraction = 0.3; ///< stamps closer than this times the median gap to a neighbour's do not pull
   double estimate_score_margin = 0.02;   ///< the estimate's prediction must match this much better than the odometry's
   // Submaps for loop closure (frozen, in the frame of their first keyframe)
-  int submap_keyframes = 20;             ///< keyframes per submap; submaps start every half of this
+  double submap_length = 4.0;            ///< m of travel per submap; submaps start every half of this
+  int submap_keyframes = 60;             ///< at most this many keyframes per submap (turns on the spot)
   // Loop closure
-  int loop_every = 3;                    ///< search closures for every n-th keyframe
-  int loop_max_candidates = 3;           ///< submap searches per keyframe (the budget)
-  int loop_min_gap = 60;                 ///< keyframes between the submap's last keyframe and the query
-  int loop_retry_keyframes = 8;          ///< a submap searched is not searched again for this many keyframes
+  double loop_every_m = 0.6;             ///< m; search closures every this much travel ...
+  int loop_every = 10;                   ///< ... or every this many keyframes
+  int loop_max_candidates = 3;           ///< submap searches per loop_every_m travelled (the budget)
+  double loop_min_gap_m = 12.0;          ///< m of travel between a submap's end and the query ...
+  int loop_min_gap = 10;                 ///< ... and at least this many keyframes
+  double loop_retry_m = 1.2;             ///< m; a submap searched is not searched again before this much travel
   // Search window: grows with the path length D between submap and keyframe along the graph.
   double loop_window_xy = 0.5;           ///< m; +- at D = 0 ...
   double loop_window_per_m = 0.025;      ///< ... plus this per metre of D ...
@@ -69,10 +74,10 @@ struct RefineOptions {
   double loop_ambiguity_margin = 0.05;   ///< a second place fitting within this of the best makes a match ambiguous
   double loop_min_score = 0.55;          ///< mean likelihood of the scan points to accept a closure (window <= 1 m) ...
   double loop_min_score_wide = 0.80;     ///< ... rising to this for windows of 5 m and more (more look-alikes inside)
-  double loop_max_conflict = 0.005;      ///< share of beams newly contradicting free space that rejects a closure (1: no check)
-  int loop_conflict_keyframes = 10;      ///< the query's recent keyframes checked against the submap
+  double loop_max_conflict = 0.005;      ///< share of beams newly contradicting free space that rejects a closure (1: no check) ...
+  double loop_max_conflict_confirming = 0.03;  ///< ... and one found in a small window (confirming a pending one)
   double loop_min_eigen_ratio = 0.10;    ///< min/max eigenvalue of the translation information (rejects corridors)
-  int loop_confirm_keyframes = 20;       ///< a closure needs a consistent second one within this many keyframes
+  double loop_confirm_m = 4.0;           ///< m; a closure needs a consistent second one within this much travel
   double loop_confirm_xy = 0.25;         ///< m; agreement required between the two
   double loop_confirm_phi = 0.05;        ///< rad (~3 deg)
   // Graph
