@@ -10,10 +10,13 @@ set(ROS1_LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common consol
 
 add_library(slam_io
   src/error.cpp
+  src/address_space_cap.cpp
   src/atomic_file.cpp
+  src/output_folder.cpp
   src/npy.cpp
   src/npz.cpp
   src/sensor_log.cpp
+  src/log_checks.cpp
   src/ece276a.cpp
   src/images.cpp
   src/tum.cpp
@@ -36,10 +39,13 @@ target_link_libraries(slam_io
 target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS})
 slam_warnings(slam_io)
 
-slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io)
+slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io PkgConfig::LIBZIP)
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
 slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
 slam_test(io_carmen_test SOURCES src/carmen_test.cpp src/carmen_writer_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
+slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_log_checks_test SOURCES src/log_checks_test.cpp LIBS slam::io)
+slam_test(io_images_test SOURCES src/images_test.cpp LIBS slam::io)
 slam_test(io_rosbag_test SOURCES src/rosbag_test.cpp src/ros_messages_test.cpp LIBS slam::io)
