@@ -170,3 +170,36 @@ TEST(SlamAppCli, CarmenLogUsesOdomLinesAtScanStamps) {
   EXPECT_NE(run_app("--ini " + ini + " --set input.path=" + dir + "/bad.log --out " + dir + "/b", &out), 0);
   EXPECT_NE(out.find("bad.log: line 1"), std::string::npos) << out;
 }
+
+TEST(SlamAppCli, SuspectMapWarnsAndStrictExitsThree) {
+  const auto dir = slam::test::temp_dir("cli");
+  std::string ranges;
+  for (int i = 0; i < 5; ++i) ranges += " 2.0";
+  slam::test::write_file(dir + "/tiny.log",
+                         "ODOM 0 0 0 0 0 0 10.0 host 10.0\n"
+                         "FLASER 5" + ranges + " 0 0 0 0 0 0 10.0 host 10.0\n"
+                         "ODOM 1 0 0 0 0 0 11.0 host 11.0\n"
+                         "FLASER 5" + ranges + " 0 0 0 0 0 0 10.5 host 10.5\n");
+  const std::string base = "--ini " + std::string(SLAM_SOURCE_DIR) + "/config/carmen.ini --set input.path=" + dir +
+                           "/tiny.log --quiet --out " + dir;
+  std::string out;
+  // A consistent map: exit 0, the check in summary.json, no warning.
+  ASSERT_EQ(run_app(base + "/ok", &out), 0) << out;
+  EXPECT_EQ(out.find("suspect"), std::string::npos) << out;
+  std::ifstream ok_js(dir + "/ok/summary.json");
+  const std::string ok((std::istreambuf_iterator<char>(ok_js)), {});
+  EXPECT_NE(ok.find("\"consistency\":{\"kept\":\"refined\",\"suspect\":false"), std::string::npos) << ok;
+  // Any map fails a limit below zero: the warning prints even with --quiet,
+  // the outputs are written, and --strict (or [check] strict) makes it exit 3.
+  const std::string fail = " --set check.max_excess=-1";
+  ASSERT_EQ(run_app(base + "/warn" + fail, &out), 0) << out;
+  EXPECT_NE(out.find("warning: map: suspect"), std::string::npos) << out;
+  EXPECT_EQ(run_app(base + "/strict --strict" + fail, &out), 3) << out;
+  EXPECT_NE(out.find("exit code 3"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir + "/strict/trajectory.tum"));
+  std::ifstream js(dir + "/strict/summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(js)), {});
+  EXPECT_NE(summary.find("\"suspect\":true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("map: suspect"), std::string::npos) << "the warning is in summary.json's warnings";
+  EXPECT_EQ(run_app(base + "/ini" + fail + " --set check.strict=true", &out), 3) << out;
+}

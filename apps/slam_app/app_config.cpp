@@ -2,6 +2,16 @@
 
 namespace slam::app {
 
+namespace {
+/// The ini keys of one section, for options declared beside their struct (declare_options).
+struct SectionKeys {
+  OptionTable& t;
+  std::string section;
+  template <class T>
+  void add(const char* key, T& field, const char* help) { t.add(section, key, &field, help); }
+};
+}  // namespace
+
 OptionTable AppConfig::table() {
   OptionTable t;
   t.describe_section("input", "What to read.");
@@ -57,6 +67,10 @@ OptionTable AppConfig::table() {
   bind_texture_options(t, texture);
   bind_slam_options(t, slam);
   bind_refine_options(t, refine);
+
+  t.describe_section("check", "Map consistency: does the final map contradict its own scans?");
+  SectionKeys keys{t, "check"};
+  declare_options(keys, check);
   return t;
 }
 

@@ -5,6 +5,7 @@
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
 #include "slam_stage.hpp"
+#include "map_check.hpp"
 #include "refine_stage.hpp"
 #include "rosbag_input.hpp"
 #include "texture_stage.hpp"
@@ -46,6 +47,7 @@ struct AppConfig {
   TextureStageOptions texture;
   SlamStageOptions slam;
   RefineStageOptions refine;
+  MapCheckOptions check;
   bool quiet = false;
 
   /// Every ini key, bound to the fields above with its help text.

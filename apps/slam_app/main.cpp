@@ -16,13 +16,15 @@
 namespace {
 
 void usage(std::ostream& out) {
-  out << "Usage: slam_app --ini FILE [--out DIR] [--set SECTION.KEY=VALUE]... [--quiet]\n"
+  out << "Usage: slam_app --ini FILE [--out DIR] [--set SECTION.KEY=VALUE]... [--quiet] [--strict]\n"
          "  --ini FILE          configuration (MRPT ini dialect); relative paths in it resolve\n"
          "                      against the ini file's folder\n"
          "  --out DIR           output folder (overrides [output] dir)\n"
          "  --set S.K=V         override any ini key (repeatable); relative paths resolve\n"
          "                      against the working directory\n"
-         "  --quiet             no progress or summary on stderr\n"
+         "  --quiet             no progress or summary on stderr (warnings about the map still print)\n"
+         "  --strict            exit with code 3 when the map check finds the map suspect\n"
+         "                      (outputs are still written; same as --set check.strict=true)\n"
          "  --help              this text and every ini key with its default\n"
          "  --help-ini          every key as a commented ini file (config/reference.ini)\n";
 }
@@ -38,7 +40,7 @@ void on_stop_signal(int sig) {
 int run(int argc, char** argv) {
   std::string ini_path, out_dir;
   std::vector<std::pair<std::string, std::string>> overrides;
-  bool quiet = false;
+  bool quiet = false, strict = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -67,6 +69,8 @@ int run(int argc, char** argv) {
       overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--strict") {
+      strict = true;
     } else {
       usage(std::cerr);
       throw std::runtime_error("unknown argument '" + a + "'");
@@ -95,9 +99,11 @@ int run(int argc, char** argv) {
   config.table().load(ini, ini_path, base, cwd_keys);
   if (!out_dir.empty()) config.output.dir = out_dir;
   config.quiet = quiet;
+  if (strict) config.check.strict = true;
 
+  slam::app::Pipeline pipeline(config);
   try {
-    slam::app::Pipeline(config).run();
+    pipeline.run();
   } catch (const std::bad_alloc&) {
     throw slam::io::InputError(config.input.path +
                                ": out of memory while processing it (lower [slam] particles or raise [slam] "
@@ -107,6 +113,10 @@ int run(int argc, char** argv) {
     std::cerr << "interrupted (" << (g_signal == SIGTERM ? "SIGTERM" : "SIGINT")
               << "): outputs cover the part processed\n";
     return 128 + (g_signal ? g_signal : SIGINT);
+  }
+  if (pipeline.suspect() && config.check.strict) {
+    std::cerr << "slam_app: the map is suspect (see the warning above); exit code 3 (--strict)\n";
+    return 3;
   }
   return 0;
 }

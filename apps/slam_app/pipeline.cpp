@@ -3,10 +3,12 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "json.hpp"
+#include "map_check.hpp"
 #include "trajectory_output.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/carmen.hpp"
@@ -238,12 +240,37 @@ void Pipeline::run_into(io::OutputFolder& output) {
   RefineStageResult refined;
   const bool run_refine = run_slam && c.refine.enabled && !g_stop_requested && estimate.size() == log.scans.size() &&
                           dead_reckoning.size() == log.scans.size();
+  // The map check scores the filter's map, and the refined one against it.
+  const bool check = run_slam && c.check.enabled && !g_stop_requested && estimate.size() == log.scans.size();
+  MapScore filter_score, refined_score;
+  bool kept_refined = false;
+  std::vector<std::string> verdicts;  // warnings of the check, printed at the end
+  if (check) filter_score = score_map(c.check, log, estimate);
   if (run_refine) {
     io::write_tum(out_dir + "/trajectory_filter.tum", to_tum(estimate), "the filter's best particle, before refinement");
     refined = run_refine_stage(c.refine, log, estimate, dead_reckoning);
-    estimate = refined.trajectory;
     stages.field("refine_s", refined.seconds);
     stages.field("peak_after_refine_mib", peak_rss_mib());
+    kept_refined = true;
+    if (check) {
+      refined_score = score_map(c.check, log, refined.trajectory);
+      kept_refined = keep_refined(c.check, filter_score, refined_score);
+    }
+  }
+  if (run_refine && !kept_refined) {
+    // A refinement that contradicts its own scans more than the filter's map
+    // did (a wrong closure) is not returned as the result.
+    io::write_tum(out_dir + "/trajectory_refined.tum", to_tum(refined.trajectory),
+                  "the rejected refinement (its map is less consistent than the filter's)");
+    char b[160];
+    std::snprintf(b, sizeof b, "%.1f %% excess against the filter's %.1f %%", 100 * refined_score.report.excess(),
+                  100 * filter_score.report.excess());
+    verdicts.push_back("refine: the refined map contradicts its own scans more than the filter's (" + std::string(b) +
+                       "); kept the filter's trajectory and map (the refinement is in trajectory_refined.tum), which may not close its "
+                       "loops: the map counts as suspect" + std::string(c.check.strict ? "" : " (--strict makes this exit code 3)"));
+  }
+  if (run_refine && kept_refined) {
+    estimate = refined.trajectory;
     // The filter's map belongs to its own trajectory: rebuild it on the refined one.
     const auto t_map = Clock::now();
     std::vector<mrpt::poses::CPose2D> poses;
@@ -253,6 +280,23 @@ void Pipeline::run_into(io::OutputFolder& output) {
     slam.map_geo = write_map_outputs(out_dir, map, dead_reckoning, estimate);
     stages.field("refined_map_s", seconds_since(t_map));
     stages.field("peak_after_refined_map_mib", peak_rss_mib());
+  }
+
+  const MapScore& final_score = kept_refined ? refined_score : filter_score;
+  if (check) {
+    stages.field("check_s", filter_score.seconds + refined_score.seconds);
+    // A rejected refinement leaves the map suspect too: the filter's map may
+    // show no contradiction only because its revisits land where the first
+    // visit saw nothing (drift too large to close).
+    suspect_ = final_score.suspect(c.check) || (run_refine && !kept_refined);
+    if (final_score.suspect(c.check))
+      verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, estimate) +
+                         ". Loops may be closed wrongly or not at all; check map.png near those scans" +
+                         (c.check.strict ? "" : " (--strict makes this exit code 3)"));
+  }
+  for (const auto& v : verdicts) {
+    std::cerr << "warning: " << v << "\n";  // even with --quiet: the result is in question
+    log.warnings.push_back(v);
   }
 
   // Outputs.
@@ -307,6 +351,18 @@ void Pipeline::run_into(io::OutputFolder& output) {
   if (c.input.use_camera) j.raw("texture", texture.summary_json);
   if (run_slam) j.raw("slam", slam.summary_json);
   if (run_refine) j.raw("refine", refined.summary_json);
+  if (check) {
+    j.key("consistency").begin_object();
+    j.field("kept", std::string(kept_refined ? "refined" : "filter"));
+    j.field("suspect", suspect_);
+    j.field("max_excess", c.check.max_excess);
+    j.raw("final", to_json(c.check, final_score, estimate));
+    if (run_refine) {
+      j.raw("filter", to_json(c.check, filter_score, estimate));
+      j.raw("refined", to_json(c.check, refined_score, refined.trajectory));
+    }
+    j.end_object();
+  }
   j.field("total_s", seconds_since(t_start));
   j.field("peak_rss_mib", peak_rss_mib());
   j.end_object();

@@ -27,10 +27,13 @@ class Pipeline {
  public:
   explicit Pipeline(AppConfig config) : config_(std::move(config)) {}
   void run();
+  /// After run(): the map check ([check]) found the final map contradicting its own scans.
+  bool suspect() const { return suspect_; }
 
  private:
   void run_into(io::OutputFolder& output);
   AppConfig config_;
+  bool suspect_ = false;
 };
 
 }  // namespace slam::app

@@ -21,3 +21,7 @@ if(TARGET slam_eval_test)
   target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>"
                                                     SLAM_RELATIONS_EXE="$<TARGET_FILE:slam_relations>")
 endif()
+
+add_executable(slam_consistency src/consistency_main.cpp)
+target_link_libraries(slam_consistency PRIVATE slam::io slam::pose_graph)
+slam_warnings(slam_consistency)

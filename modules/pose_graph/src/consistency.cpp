@@ -17,9 +17,14 @@ class EvidenceGrid {
     std::uint32_t hits = 0, passes = 0;
   };
   Cell& at(std::int64_t i, std::int64_t j) {
-    auto& t = tiles_[key(i >> kShift, j >> kShift)];
-    if (t.empty()) t.resize(kSide * kSide);
-    return t[static_cast<std::size_t>((j & kMask) * kSide + (i & kMask))];
+    // Consecutive cells of a ray share a tile: skip the hash lookup then.
+    const std::uint64_t k = key(i >> kShift, j >> kShift);
+    if (last_ == nullptr || k != last_key_) {
+      auto& t = tiles_[k];
+      if (t.empty()) t.resize(kSide * kSide);
+      last_ = &t, last_key_ = k;
+    }
+    return (*last_)[static_cast<std::size_t>((j & kMask) * kSide + (i & kMask))];
   }
   const Cell* find(std::int64_t i, std::int64_t j) const {
     const auto it = tiles_.find(key(i >> kShift, j >> kShift));
@@ -31,7 +36,9 @@ class EvidenceGrid {
   static std::uint64_t key(std::int64_t ti, std::int64_t tj) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ti)) << 32) | static_cast<std::uint32_t>(tj);
   }
-  std::unordered_map<std::uint64_t, std::vector<Cell>> tiles_;
+  std::unordered_map<std::uint64_t, std::vector<Cell>> tiles_;  // rehashing keeps the vectors in place
+  std::vector<Cell>* last_ = nullptr;
+  std::uint64_t last_key_ = 0;
 };
 
 struct Beam {
@@ -123,15 +130,25 @@ ConsistencyReport score_consistency(const std::vector<ScanPtr>& scans, const std
     throw std::invalid_argument("score_consistency: " + std::to_string(scans.size()) + " scans but " +
                                 std::to_string(poses.size()) + " poses");
   if (!(o.resolution > 0)) throw std::invalid_argument("score_consistency: resolution must be positive");
+  // The scans used: each one at least min_travel or min_turn from the last.
+  std::vector<std::size_t> used;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    if (!scans[s]) continue;
+    if (!used.empty()) {
+      const mrpt::poses::CPose2D d = poses[used.back()] - poses[s];
+      if (d.norm() < o.min_travel && std::abs(d.phi()) < o.min_turn) continue;
+    }
+    used.push_back(s);
+  }
   EvidenceGrid grid;
-  for (std::size_t s = 0; s < scans.size(); ++s)
-    if (scans[s]) add_rays(grid, scans[s], poses[s], o);
+  for (std::size_t s : used) add_rays(grid, scans[s], poses[s], o);
   ConsistencyReport r;
+  r.scans_used = used.size();
   std::size_t on_free = 0, agree = 0;
   std::vector<ScanConsistency> per_scan;
   const std::size_t stride = static_cast<std::size_t>(std::max(1, o.scan_stride));
-  for (std::size_t s = 0; s < scans.size(); s += stride) {
-    if (!scans[s]) continue;
+  for (std::size_t u = 0; u < used.size(); u += stride) {
+    const std::size_t s = used[u];
     const Tally t = tally(grid, scans[s], poses[s], o);
     r.beams += t.beams, on_free += t.on_free, agree += t.agree;
     if (t.beams > 0) per_scan.push_back({s, static_cast<double>(t.on_free) / static_cast<double>(t.beams)});
@@ -144,16 +161,15 @@ ConsistencyReport score_consistency(const std::vector<ScanPtr>& scans, const std
   if (o.local_travel > 0 && r.beams > 0) {
     std::size_t local_free = 0, local_beams = 0;
     std::size_t a = 0;
-    while (a < scans.size()) {
+    while (a < used.size()) {
       std::size_t b = a + 1;
       double travel = 0;
-      while (b < scans.size() && travel < o.local_travel) travel += poses[b].distanceTo(poses[b - 1]), ++b;
+      while (b < used.size() && travel < o.local_travel) travel += poses[used[b]].distanceTo(poses[used[b - 1]]), ++b;
       EvidenceGrid local;
-      for (std::size_t s = a; s < b; ++s)
-        if (scans[s]) add_rays(local, scans[s], poses[s], o);
-      for (std::size_t s = a; s < b; ++s) {
-        if (!scans[s] || s % stride != 0) continue;
-        const Tally t = tally(local, scans[s], poses[s], o);
+      for (std::size_t u = a; u < b; ++u) add_rays(local, scans[used[u]], poses[used[u]], o);
+      for (std::size_t u = a; u < b; ++u) {
+        if (u % stride != 0) continue;
+        const Tally t = tally(local, scans[used[u]], poses[used[u]], o);
         local_free += t.on_free, local_beams += t.beams;
       }
       a = b;

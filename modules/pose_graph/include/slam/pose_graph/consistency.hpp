@@ -12,7 +12,11 @@ struct ConsistencyOptions {
   double resolution = 0.05;  ///< m per cell of the evidence grid
   double min_range = 0.10;   ///< m; shorter beams are ignored
   double max_range = 30.0;   ///< m; longer beams (and "no return" codes) are ignored
-  int scan_stride = 1;       ///< score every n-th scan (all scans build the grid)
+  int scan_stride = 1;       ///< score every n-th scan used (all used scans build the grid)
+  /// Scans closer than this much travel and turn to the last scan used are
+  /// skipped altogether (a robot standing still adds nothing but time).
+  double min_travel = 0.0;   ///< m
+  double min_turn = 0.0;     ///< rad
   /// A cell is free when the rays that cross it outweigh the beams that end
   /// in it: passes * miss_weight > hits * hit_weight + free_margin (log-odds
   /// of an occupancy grid: hit +0.85, miss -0.4, free below p = 0.2). A beam
@@ -44,6 +48,7 @@ struct ConsistencyReport {
   /// of the trajectory, the sign of a map that does not close.
   double excess() const { return free_share - local_free_share; }
   std::vector<ScanConsistency> worst;  ///< least consistent scans, worst first
+  std::size_t scans_used = 0;     ///< scans that built and scored the map (min_travel, min_turn)
 };
 
 /// Scores scans[i] at poses[i] (robot body poses; the scan's sensorPose is

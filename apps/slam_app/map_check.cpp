@@ -1,0 +1,69 @@
+#include "map_check.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "json.hpp"
+
+namespace slam::app {
+
+MapScore score_map(const MapCheckOptions& o, const io::SensorLog& log, const std::vector<odometry::TimedPose>& trajectory) {
+  if (trajectory.size() != log.scans.size())
+    throw std::logic_error("map check: the trajectory must hold one pose per scan");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<mrpt::poses::CPose2D> poses;
+  poses.reserve(trajectory.size());
+  for (const auto& p : trajectory) poses.push_back(p.pose);
+  const std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
+  MapScore s;
+  s.report = pose_graph::score_consistency(scans, poses, o.score);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+bool keep_refined(const MapCheckOptions& o, const MapScore& filter, const MapScore& refined) {
+  return !refined.suspect(o) || refined.report.excess() <= filter.report.excess() + o.refine_margin;
+}
+
+std::string to_json(const MapCheckOptions& o, const MapScore& s, const std::vector<odometry::TimedPose>& trajectory) {
+  const auto& r = s.report;
+  Json j;
+  j.begin_object()
+      .field("suspect", s.suspect(o))
+      .field("free_share", r.free_share)
+      .field("local_free_share", r.local_free_share)
+      .field("excess", r.excess())
+      .field("agreement", r.agreement)
+      .field("beams", double(r.beams))
+      .field("scans_used", double(r.scans_used))
+      .field("seconds", s.seconds);
+  j.key("worst_scans").begin_array();
+  for (const auto& w : r.worst) {
+    j.begin_object().field("scan", double(w.scan)).field("free_share", w.free_share);
+    if (w.scan < trajectory.size()) j.field("t", trajectory[w.scan].t);
+    j.end_object();
+  }
+  j.end_array().end_object();
+  return j.str();
+}
+
+std::string describe(const MapCheckOptions& o, const MapScore& s, const std::vector<odometry::TimedPose>& trajectory) {
+  const auto& r = s.report;
+  char b[256];
+  std::snprintf(b, sizeof b, "%.1f %% of beams end in free space of the map, %.1f %% within %.0f m stretches (excess %.1f %%, limit %.1f %%)",
+                100 * r.free_share, 100 * r.local_free_share, o.score.local_travel, 100 * r.excess(), 100 * o.max_excess);
+  std::string text = b;
+  if (!r.worst.empty()) {
+    text += "; least consistent scans";
+    for (std::size_t i = 0; i < r.worst.size() && i < 3; ++i) {
+      const auto& w = r.worst[i];
+      std::snprintf(b, sizeof b, "%s %zu (t %.1f s, %.0f %%)", i ? "," : "", w.scan,
+                    w.scan < trajectory.size() ? trajectory[w.scan].t : 0.0, 100 * w.free_share);
+      text += b;
+    }
+  }
+  return text;
+}
+
+}  // namespace slam::app

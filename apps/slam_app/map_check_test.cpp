@@ -1,0 +1,61 @@
+#include "map_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_world.hpp"
+
+using namespace slam;
+using namespace slam::pose_graph::test;
+
+namespace {
+
+io::SensorLog log_of(const Scans& scans) {
+  io::SensorLog log;
+  for (const auto& s : scans) log.scans.push_back(std::const_pointer_cast<mrpt::obs::CObservation2DRangeScan>(s));
+  return log;
+}
+
+std::vector<odometry::TimedPose> timed(const std::vector<CPose2D>& poses) {
+  std::vector<odometry::TimedPose> out;
+  for (std::size_t i = 0; i < poses.size(); ++i) out.push_back({100.0 + 0.1 * static_cast<double>(i), poses[i]});
+  return out;
+}
+
+}  // namespace
+
+// A refinement fed a wrong closure: the lap closes 0.4 m off, so the return
+// to the start puts walls where the first pass looked through.
+TEST(MapCheck, AWrongClosureIsSuspectAndTheFilterIsKept) {
+  const auto truth = ring_path();
+  const auto log = log_of(scans_of(ring_world(), truth));
+  auto wrong = truth;
+  const std::size_t from = wrong.size() - 60;
+  for (std::size_t i = from; i < wrong.size(); ++i) wrong[i] = CPose2D(0, 0.4, 0) + wrong[i];
+  const app::MapCheckOptions o;
+  const auto good = app::score_map(o, log, timed(truth)), bad = app::score_map(o, log, timed(wrong));
+  EXPECT_FALSE(good.suspect(o)) << app::describe(o, good, timed(truth));
+  EXPECT_TRUE(bad.suspect(o)) << app::describe(o, bad, timed(wrong));
+  EXPECT_FALSE(app::keep_refined(o, good, bad)) << "a refinement worse than the filter's map is not kept";
+  EXPECT_TRUE(app::keep_refined(o, bad, good));
+  EXPECT_TRUE(app::keep_refined(o, good, good)) << "a consistent refinement is kept";
+  // The message names the scans where the map contradicts itself, with their stamps.
+  ASSERT_FALSE(bad.report.worst.empty());
+  EXPECT_GE(bad.report.worst.front().scan, from - 10);
+  const std::string text = app::describe(o, bad, timed(wrong));
+  EXPECT_NE(text.find("least consistent scans " + std::to_string(bad.report.worst.front().scan) + " (t "),
+            std::string::npos)
+      << text;
+  const std::string json = app::to_json(o, bad, timed(wrong));
+  EXPECT_NE(json.find("\"suspect\":true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"worst_scans\":[{\"scan\":"), std::string::npos) << json;
+}
+
+// Odometry drifting 3 % and 0.1 deg per step, never corrected: the lap does not close.
+TEST(MapCheck, DriftTooLargeToCloseIsSuspect) {
+  const auto truth = ring_path();
+  const auto log = log_of(scans_of(ring_world(), truth));
+  const app::MapCheckOptions o;
+  const auto drift = app::score_map(o, log, timed(drifting_odometry(truth)));
+  EXPECT_TRUE(drift.suspect(o)) << app::describe(o, drift, timed(truth));
+  EXPECT_THROW(app::score_map(o, log, timed(std::vector<CPose2D>(3))), std::logic_error);
+}
