@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "slam/parallel/parallel.hpp"
+
 namespace {
 
 using mrpt::poses::CPose2D;
@@ -142,7 +144,7 @@ TEST(RefineTrajectory, IdenticalCorridorsAreNotMerged) {
   const auto truth = drive({{1, 0}, {21.5, 0}, {21.5, 6}, {1, 6}});
   const auto odo = drifting_odometry(truth);
   RefineOptions o;
-  o.loop_max_window = 7, o.loop_min_gap = 30;
+  o.loop_search_radius = 9, o.loop_linear_window = 7, o.loop_branch_depth = 7, o.loop_min_gap = 30;
   RefineStats st;
   const auto out = refine_trajectory(odo, scans_of(w, truth), o, &st);
   EXPECT_GT(st.loop_closures_tested, 0u) << "corridor A must have been a candidate";
@@ -155,12 +157,10 @@ TEST(RefineTrajectory, DeterministicAndIndependentOfThreads) {
   const auto truth = ring_path();
   const auto odo = drifting_odometry(truth);
   const auto scans = scans_of(ring_world(), truth);
-  RefineOptions o;
-  o.threads = 2;
-  const auto a = refine_trajectory(odo, scans, o);
-  const auto b = refine_trajectory(odo, scans, o);
-  o.threads = 1;
-  const auto c = refine_trajectory(odo, scans, o);
+  std::vector<CPose2D> a, b, c;
+  slam::parallel::Arena(2).run([&] { a = refine_trajectory(odo, scans); });
+  slam::parallel::Arena(3).run([&] { b = refine_trajectory(odo, scans); });
+  slam::parallel::Arena(1).run([&] { c = refine_trajectory(odo, scans); });
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     for (const auto* other : {&b[i], &c[i]}) {

@@ -15,11 +15,12 @@
 #include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/io/map_image.hpp"
 #include "slam/io/npz.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/sim/floor_texture.hpp"
 #include "slam/sim/kinect_render.hpp"
-#include "slam/sim/parallel.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/sim/raycast.hpp"
 #include "slam/sim/sensors.hpp"
 #include "slam/sim/trajectory.hpp"
@@ -35,6 +36,13 @@ std::vector<double> absolute(const std::vector<double>& t, double t0) {
   std::vector<double> out(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) out[i] = t0 + t[i];
   return out;
+}
+
+io::GeoRef geo_ref(double resolution, V2 origin) {
+  io::GeoRef g;
+  g.resolution = resolution;
+  g.origin_x = origin.x, g.origin_y = origin.y;
+  return g;
 }
 
 std::string num(double v) {
@@ -131,14 +139,6 @@ std::vector<std::uint8_t> occupancy(const World& w, V2 start, int& width, int& h
   return img;
 }
 
-void write_map_yaml(const std::string& path, const std::string& image, double res, V2 origin, bool occupancy_map,
-                    const std::string& comment) {
-  std::string y = "# " + comment + "\n";
-  y += "image: " + image + "\nresolution: " + num(res) + "\norigin: [" + num(origin.x) + ", " + num(origin.y) +
-       ", 0.0]\n";
-  if (occupancy_map) y += "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  io::write_text_file(path, y);
-}
 
 std::vector<io::TumPose> poses_at(const TrueMotion& m, const std::vector<double>& t, double t0) {
   std::vector<io::TumPose> out;
@@ -273,7 +273,6 @@ void write_carmen_log(const std::string& path, const Scenario& sc, const Encoder
 }  // namespace
 
 SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
-  const int threads = thread_count(opt.threads);
   auto progress = [&](const std::string& stage, std::size_t done, std::size_t total) {
     if (opt.progress) opt.progress(stage, done, total);
   };
@@ -306,7 +305,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   }
 
   progress("floor texture", 0, 1);
-  const FloorTexture floor = make_floor_texture(sc.world, threads);
+  const FloorTexture floor = make_floor_texture(sc.world);
   const Scene scene(sc.world, &floor);
 
   progress("encoders", 0, 1);
@@ -329,7 +328,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   }
 
   progress("lidar", 0, 1);
-  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed, threads);
+  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed);
   sum.scans = lidar.t.size();
   const auto& L = sc.lidar;
   if (carmen) {
@@ -371,7 +370,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
     const std::size_t total = td.size() + tr.size();
     std::mutex m;
     std::size_t done = 0;
-    parallel_for(total, threads, [&](std::size_t f) {
+    parallel::for_each(total, [&](std::size_t f) {
       if (f < td.size()) {
         std::mt19937_64 rng(stream_seed(kseed, "disparity" + std::to_string(f)));
         const auto img = render_disparity(scene, sc.robot.kinect, motion.pose3d(td[f]), sc.kinect, rng);
@@ -411,8 +410,8 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   int ow = 0, oh = 0;
   const auto occ = occupancy(sc.world, {start.x(), start.y()}, ow, oh);
   io::write_gray_image((gt / "occupancy.png").string(), ow, oh, occ);
-  write_map_yaml((gt / "occupancy.yaml").string(), "occupancy.png", sc.world.occupancy_resolution, sc.world.lo, true,
-                 "true occupancy (ROS map_server): black occupied, white free (reachable), grey unknown");
+  io::write_map_yaml((gt / "occupancy.yaml").string(), "occupancy.png", geo_ref(sc.world.occupancy_resolution, sc.world.lo),
+                     {"true occupancy (ROS map_server): black occupied, white free (reachable), grey unknown"});
   io::ColorImage tex;
   tex.width = floor.width;
   tex.height = floor.height;
@@ -421,8 +420,8 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   for (int r = 0; r < floor.height; ++r)
     std::copy_n(&floor.rgb[r * row], row, &tex.rgb[(floor.height - 1 - r) * row]);
   io::write_color_png((gt / "floor_texture.png").string(), tex);
-  write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", floor.resolution, floor.origin, false,
-                 "true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner");
+  io::write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", geo_ref(floor.resolution, floor.origin),
+                     {"true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner", false});
   io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu));
   return sum;
 }

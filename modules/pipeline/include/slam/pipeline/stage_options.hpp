@@ -1,0 +1,100 @@
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "slam/pose_graph/consistency.hpp"
+#include "slam/pose_graph/refine_options.hpp"
+#include "slam/rbpf/options.hpp"
+#include "slam/texture/texture_builder.hpp"
+
+namespace slam::pipeline {
+
+/// [slam]: the Rao-Blackwellised particle filter over the lidar scans.
+struct SlamStageOptions {
+  bool enabled = true;
+  int snapshot_every = 0;
+  rbpf::RbpfOptions filter;
+  /// Called after each scan the filter processed, with the scans done so far
+  /// (not an ini key: a hook for callers and tests).
+  std::function<void(std::size_t)> after_scan;
+};
+
+template <class Keys>
+void declare_options(Keys& k, SlamStageOptions& o) {
+  k.add("enabled", o.enabled, "Run the particle filter (false: the estimate is dead reckoning).");
+  declare_options(k, o.filter);
+  k.add("snapshot_every", o.snapshot_every, "Write snapshots/snapshot_<scan>.png every N scans; 0 = off.");
+}
+
+/// [refine]: optional pose-graph refinement of the filter's trajectory.
+struct RefineStageOptions {
+  bool enabled = false;
+  pose_graph::RefineOptions graph;
+};
+
+template <class Keys>
+void declare_options(Keys& k, RefineStageOptions& o) {
+  k.add("enabled", o.enabled, "Refine the filter's best trajectory with a pose graph.");
+  declare_options(k, o.graph);
+}
+
+/// [texture]: the floor texture map (and optional 3-D exports) from the RGB-D frames.
+struct TextureStageOptions {
+  std::string trajectory;
+  double rgb_pair_tolerance = 0.05;
+  double resolution = 0.05, margin = 5.0;
+  texture::TextureOptions builder;
+};
+
+template <class Keys>
+void declare_options(Keys& k, TextureStageOptions& o) {
+  k.path("trajectory", o.trajectory, "TUM trajectory to texture with (e.g. the ground truth); empty = the final SLAM estimate.");
+  k.add("rgb_pair_tolerance", o.rgb_pair_tolerance, "Seconds: a disparity frame pairs with the nearest RGB frame this close; others are skipped and counted.");
+  k.add("resolution", o.resolution, "Cell size (m) when no occupancy map sets the grid.");
+  k.add("margin", o.margin, "Metres around the trajectory when no occupancy map sets the grid.");
+  declare_options(k, o.builder);
+}
+
+/// [check]: does the final map agree with its own scans? A revisit placed
+/// wrongly (a loop closed onto a look-alike place, or drift too large to
+/// close) puts walls where the earlier visit looked through.
+struct MapCheckOptions {
+  bool enabled = true;
+  /// The map is suspect when the share of beams ending in free space of the
+  /// whole map exceeds the share against maps of local stretches alone by
+  /// more than this (what distant parts of the trajectory contradict; moving
+  /// people, glass and noise count in both and cancel).
+  double max_excess = 0.02;
+  /// A refinement that fails is still kept when it contradicts itself no more
+  /// than the filter's map does plus this; otherwise the filter's is kept.
+  double refine_margin = 0.002;
+  bool strict = false;  ///< a suspect map makes slam_app exit with code 3 (also --strict)
+  pose_graph::ConsistencyOptions score = [] {
+    pose_graph::ConsistencyOptions o;
+    // 0.1 m cells (a beam counts when its cell and the 8 around are free:
+    // contradictions by more than ~0.15 m) and beams up to 10 m (long grazing
+    // beams end beside walls even on a correct map).
+    o.resolution = 0.10, o.max_range = 10.0, o.local_travel = 20.0, o.min_travel = 0.15, o.min_turn = 0.10;
+    return o;
+  }();
+};
+
+template <class Keys>
+void declare_options(Keys& k, MapCheckOptions& o) {
+  k.add("enabled", o.enabled, "Score the final map against its own scans (summary.json \"consistency\").");
+  k.add("max_excess", o.max_excess,
+        "The map is suspect when the share of beams ending in its free space exceeds the share within "
+        "local_travel stretches by more than this.");
+  k.add("refine_margin", o.refine_margin,
+        "A refinement that fails max_excess is still kept when it contradicts itself at most this much more than "
+        "the filter's map; else the filter's trajectory is kept.");
+  k.add("strict", o.strict, "A suspect map makes slam_app exit with code 3 after writing its outputs (also --strict).");
+  k.add("local_travel", o.score.local_travel, "m of travel per local stretch (each scored against its own map).");
+  k.add("resolution", o.score.resolution, "m per cell of the evidence grid.");
+  k.add("max_range", o.score.max_range, "m; longer beams are not scored.");
+  k.add("min_travel", o.score.min_travel, "m; scans closer than this (and min_turn) to the last one used are skipped.");
+  k.add("min_turn", o.score.min_turn, "rad; see min_travel.");
+}
+
+}  // namespace slam::pipeline

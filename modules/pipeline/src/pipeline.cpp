@@ -1,0 +1,225 @@
+#include "slam/pipeline/pipeline.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "map_check.hpp"
+#include "map_outputs.hpp"
+#include "refine_stage.hpp"
+#include "slam/io/atomic_file.hpp"
+#include "slam/io/error.hpp"
+#include "slam/io/output_folder.hpp"
+#include "slam/io/tum.hpp"
+#include "slam/pipeline/recording.hpp"
+#include "slam_stage.hpp"
+#include "texture_stage.hpp"
+#include "trajectory_output.hpp"
+
+namespace slam::pipeline {
+namespace {
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+/// The estimate through the stages, and what they report.
+struct Run {
+  std::vector<odometry::TimedPose> estimate;
+  Json stages, slam, refine, texture, consistency;
+  bool have_map = false;
+  io::GeoRef map_geo;
+  bool suspect = false;
+  std::vector<std::string> verdicts;  // the map check's warnings
+};
+
+/// Largest residuals of the final graph's closures on `trajectory`, worst
+/// first: where the map disagrees with the places the refinement matched.
+Json closure_residuals(const std::vector<pose_graph::Closure>& closures,
+                       const std::vector<odometry::TimedPose>& trajectory, std::size_t n, double* share_over_1m) {
+  std::vector<std::pair<double, const pose_graph::Closure*>> r;
+  std::size_t over = 0;
+  for (const auto& cl : closures) {
+    const auto d = (-cl.z) + ((-trajectory[cl.from].pose) + trajectory[cl.to].pose);
+    r.emplace_back(d.norm(), &cl);
+    over += d.norm() > 1.0;
+  }
+  if (share_over_1m) *share_over_1m = closures.empty() ? 0.0 : double(over) / double(closures.size());
+  std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  Json out = Json::array();
+  for (std::size_t i = 0; i < r.size() && i < n; ++i)
+    out.push_back({{"from_scan", r[i].second->from}, {"to_scan", r[i].second->to}, {"m", r[i].first},
+                   {"t", trajectory[r[i].second->to].t}});
+  return out;
+}
+
+/// The filter over the scans, then the pose graph and the map rebuilt on it;
+/// the map check scores the filter's map and the refined one, and keeps the
+/// refinement only when it does not make the map contradict itself more.
+void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
+  const auto& log = rec.log;
+  run.estimate = rec.dead_reckoning;  // replaced by the stages that run
+  const bool with_lidar = c.input.use_lidar && !log.scans.empty();
+  if (c.slam.enabled && with_lidar) {
+    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx);
+    run.estimate = std::move(slam.trajectory);
+    // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
+    if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
+    run.stages["slam_s"] = slam.seconds;
+    run.stages["peak_after_slam_mib"] = peak_rss_mib();
+    run.slam = std::move(slam.summary);
+    run.have_map = true, run.map_geo = slam.map_geo;
+  }
+  const bool one_pose_per_scan = run.estimate.size() == log.scans.size() && rec.dead_reckoning.size() == log.scans.size();
+  const bool check = c.check.enabled && c.slam.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
+  if (!check && (!c.slam.enabled || !c.refine.enabled || !with_lidar || ctx.stopped() || !one_pose_per_scan)) return;
+  MapScore filter_score, refined_score;
+  if (check) filter_score = score_map(c.check, log, run.estimate);
+  const bool refine = c.slam.enabled && c.refine.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
+  bool kept_refined = false;
+  RefineStageResult refined;
+  if (refine) {
+    io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
+    refined = run_refine_stage(c.refine, log, run.estimate, rec.dead_reckoning);
+    run.stages["refine_s"] = refined.seconds;
+    run.stages["peak_after_refine_mib"] = peak_rss_mib();
+    run.refine = std::move(refined.summary);
+    if (check) refined_score = score_map(c.check, log, refined.trajectory);
+    kept_refined = !check || keep_refined(c.check, filter_score, refined_score);
+    if (kept_refined) {
+      const auto t_map = Clock::now();
+      run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx);
+      run.stages["refined_map_s"] = seconds_since(t_map);
+      run.have_map = true;
+    }
+  }
+  if (!check) {
+    run.estimate = std::move(refined.trajectory);
+    return;
+  }
+  double filter_off = 0;  // share of the closures the filter's trajectory misses by more than 1 m
+  if (refine) {
+    run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5, nullptr);
+    run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5, &filter_off);
+    run.refine["filter_closures_off_by_1m_share"] = filter_off;
+  }
+  if (refine && !kept_refined) {
+    // A refinement that contradicts its own scans more than the filter's map
+    // did (a wrong closure) is not returned as the result.
+    io::write_tum(ctx.dir + "/trajectory_refined.tum", to_tum(refined.trajectory),
+                  "the rejected refinement (its map is less consistent than the filter's)");
+    char b[200];
+    std::snprintf(b, sizeof b, "%.1f %% excess against the filter's %.1f %%; the filter's trajectory misses %.0f %% of the refinement's closures by more than 1 m",
+                  100 * refined_score.report.excess(), 100 * filter_score.report.excess(), 100 * filter_off);
+    run.verdicts.push_back("refine: the refined map contradicts its own scans more than the filter's (" + std::string(b) +
+                           "); kept the filter's trajectory and map (the refinement is in trajectory_refined.tum), which may not "
+                           "close its loops: the map counts as suspect");
+  }
+  const MapScore& final_score = kept_refined ? refined_score : filter_score;
+  if (kept_refined) run.estimate = std::move(refined.trajectory);
+  run.stages["check_s"] = filter_score.seconds + refined_score.seconds;
+  // A rejected refinement leaves the map suspect too: the filter's map may
+  // show no contradiction only because its revisits land where the first
+  // visit saw nothing (drift too large to close).
+  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined);
+  if (final_score.suspect(c.check))
+    run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
+                           ". Loops may be closed wrongly or not at all; check map.png near those scans");
+  if (run.suspect && !c.check.strict) run.verdicts.back() += " (--strict makes this exit code 3)";
+  run.consistency = {{"kept", kept_refined ? "refined" : "filter"},
+                     {"suspect", run.suspect},
+                     {"max_excess", c.check.max_excess},
+                     {"final", to_json(c.check, final_score, run.estimate)}};
+  if (refine) {
+    run.consistency["filter"] = to_json(c.check, filter_score, run.estimate);
+    run.consistency["refined"] = to_json(c.check, refined_score, run.estimate);
+  }
+}
+
+Json summary(const Config& c, const Recording& rec, const Run& run, bool interrupted, double total_s) {
+  const auto& log = rec.log;
+  const auto& end = run.estimate.back().pose;
+  Json j;
+  j["input"] = {{"format", c.input.format}, {"path", c.input.path}, {"dataset", c.input.dataset}};
+  j["counts"] = {{"encoder_samples", log.encoders.size()}, {"imu_samples", log.imu.size()},
+                 {"scans", log.scans.size()},             {"odometry_samples", log.odometry.size()},
+                 {"rgbd_frames", log.rgbd.size()},        {"poses_written", run.estimate.size()},
+                 {"imu_fallback_steps", rec.imu_fallback}};
+  j["interrupted"] = interrupted;
+  j["path_length_m"] = rec.path_length;
+  j["final_pose"] = {end.x(), end.y(), end.phi()};
+  j["warnings"] = log.warnings;
+  j["stages"] = run.stages;
+  if (!run.texture.is_null()) j["texture"] = run.texture;
+  if (!run.slam.is_null()) j["slam"] = run.slam;
+  if (!run.refine.is_null()) j["refine"] = run.refine;
+  if (!run.consistency.is_null()) j["consistency"] = run.consistency;
+  j["total_s"] = total_s;
+  j["peak_rss_mib"] = peak_rss_mib();
+  return j;
+}
+
+}  // namespace
+
+void Pipeline::run(const std::atomic<bool>* stop) {
+  // The output folder is checked before any work; the run writes into its
+  // staging folder, which replaces the previous outputs as a set at the end.
+  io::OutputFolder output(config_.output.dir);
+  try {
+    run_into(output, stop);
+  } catch (const io::InputError& e) {
+    // Name the output file where it was going, not where it was staged.
+    std::string m = e.what();
+    const std::string& staged = output.staging();
+    for (std::size_t p; (p = m.find(staged)) != std::string::npos;) m.replace(p, staged.size(), output.dir());
+    throw io::InputError(m);
+  }
+}
+
+void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop) {
+  const Config& c = config_;
+  const auto t_start = Clock::now();
+  const RunContext ctx{output.staging(), c.quiet, stop};
+  Recording rec = load_recording(c, stop);
+  if (output.stale_removed() > 0)
+    rec.log.warnings.push_back(c.output.dir + ": removed " + std::to_string(output.stale_removed()) +
+                               " temporary files or folders that a killed run left behind");
+  Run run;
+  run.stages["load_s"] = rec.load_seconds;
+  run.stages["odometry_s"] = rec.odometry_seconds;
+  if (!c.quiet)
+    for (const auto& w : rec.log.warnings) std::cerr << "warning: " << w << "\n";
+  estimate_trajectory(c, rec, ctx, run);
+  suspect_ = run.suspect;
+  for (const auto& v : run.verdicts) {
+    std::cerr << "warning: " << v << "\n";  // even with --quiet: the result is in question
+    rec.log.warnings.push_back(v);
+  }
+
+  auto t0 = Clock::now();
+  const std::string dir = ctx.dir + "/";
+  io::write_tum(dir + "trajectory.tum", to_tum(run.estimate), "final estimate, one row per lidar (else encoder) stamp");
+  io::write_tum(dir + "dead_reckoning.tum", to_tum(rec.dead_reckoning), "dead reckoning from encoders + IMU");
+  write_path_image(dir + "path.png", rec.dead_reckoning, run.estimate);
+  run.stages["outputs_s"] = seconds_since(t0);
+
+  // The texture needs the final trajectory; on the occupancy map's grid when there is one.
+  if (c.input.use_camera) {
+    auto texture = run_texture_stage(c.texture, rec.log, run.estimate, run.have_map ? &run.map_geo : nullptr, ctx);
+    run.stages["texture_s"] = texture.seconds;
+    run.texture = std::move(texture.summary);
+  }
+  const bool interrupted = ctx.stopped();
+  io::write_text_file(dir + "summary.json", summary(c, rec, run, interrupted, seconds_since(t_start)).dump() + "\n");
+  output.commit();
+  if (!c.quiet)
+    std::cerr << "wrote " << run.estimate.size() << " poses to " << c.output.dir << "/trajectory.tum; final pose "
+              << run.estimate.back().pose << "; path " << rec.path_length << " m\n";
+}
+
+}  // namespace slam::pipeline
