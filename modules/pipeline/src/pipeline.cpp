@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -81,7 +82,8 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   MapScore filter_score, refined_score;
   if (check) filter_score = score_map(c.check, log, run.estimate);
   const bool refine = c.slam.enabled && c.refine.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
-  bool kept_refined = false;
+  bool kept_refined = false, filter_unclosed = false;
+  double filter_off = 0;  // share of the refinement's closures the filter's trajectory misses by more than 1 m
   RefineStageResult refined;
   if (refine) {
     io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
@@ -91,6 +93,20 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     run.refine = std::move(refined.summary);
     if (check) refined_score = score_map(c.check, log, refined.trajectory);
     kept_refined = !check || keep_refined(c.check, filter_score, refined_score);
+    if (check) {
+      run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5, nullptr);
+      run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5, &filter_off);
+      run.refine["filter_closures_off_by_1m_share"] = filter_off;
+      filter_unclosed = filter_off > c.check.unclosed_share;
+      if (!kept_refined && filter_unclosed) {
+        kept_refined = true;
+        run.verdicts.push_back(
+            "refine: the refined map contradicts its own scans more than the filter's, but the filter's trajectory misses " +
+            std::to_string(std::lround(100 * filter_off)) +
+            " % of the refinement's closures by more than 1 m (its loops are not closed): kept the refinement; both "
+            "count as suspect");
+      }
+    }
     if (kept_refined) {
       const auto t_map = Clock::now();
       run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx);
@@ -101,12 +117,6 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   if (!check) {
     run.estimate = std::move(refined.trajectory);
     return;
-  }
-  double filter_off = 0;  // share of the closures the filter's trajectory misses by more than 1 m
-  if (refine) {
-    run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5, nullptr);
-    run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5, &filter_off);
-    run.refine["filter_closures_off_by_1m_share"] = filter_off;
   }
   if (refine && !kept_refined) {
     // A refinement that contradicts its own scans more than the filter's map
@@ -126,7 +136,7 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   // A rejected refinement leaves the map suspect too: the filter's map may
   // show no contradiction only because its revisits land where the first
   // visit saw nothing (drift too large to close).
-  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined);
+  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined) || (refine && filter_unclosed && refined_score.suspect(c.check));
   if (final_score.suspect(c.check))
     run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
                            ". Loops may be closed wrongly or not at all; check map.png near those scans");

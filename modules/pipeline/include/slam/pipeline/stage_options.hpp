@@ -69,6 +69,11 @@ struct MapCheckOptions {
   /// A refinement that fails is still kept when it contradicts itself no more
   /// than the filter's map does plus this; otherwise the filter's is kept.
   double refine_margin = 0.002;
+  /// ... unless the filter's trajectory misses more than this share of the
+  /// refinement's closures by over 1 m: then its map contradicts itself
+  /// little only because its revisits never overlapped, and the refinement
+  /// is kept (both are suspect).
+  double unclosed_share = 0.5;
   bool strict = false;  ///< a suspect map makes slam_app exit with code 3 (also --strict)
   pose_graph::ConsistencyOptions score = [] {
     pose_graph::ConsistencyOptions o;
@@ -89,6 +94,9 @@ void declare_options(Keys& k, MapCheckOptions& o) {
   k.add("refine_margin", o.refine_margin,
         "A refinement that fails max_excess is still kept when it contradicts itself at most this much more than "
         "the filter's map; else the filter's trajectory is kept.");
+  k.add("unclosed_share", o.unclosed_share,
+        "... unless the filter's trajectory misses more than this share of the refinement's closures by over 1 m "
+        "(its loops are not closed): then the refinement is kept; both count as suspect.");
   k.add("strict", o.strict, "A suspect map makes slam_app exit with code 3 after writing its outputs (also --strict).");
   k.add("local_travel", o.score.local_travel, "m of travel per local stretch (each scored against its own map).");
   k.add("resolution", o.score.resolution, "m per cell of the evidence grid.");
