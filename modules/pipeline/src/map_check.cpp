@@ -19,8 +19,22 @@ MapScore score_map(const MapCheckOptions& o, const io::SensorLog& log, const std
   return s;
 }
 
-bool keep_refined(const MapCheckOptions& o, const MapScore& filter, const MapScore& refined) {
-  return !refined.suspect(o) || refined.report.excess() <= filter.report.excess() + o.refine_margin;
+double closures_missed(const std::vector<pose_graph::Closure>& closures,
+                       const std::vector<odometry::TimedPose>& trajectory, double tolerance) {
+  if (closures.empty()) return 0;
+  std::size_t missed = 0;
+  for (const auto& c : closures) {
+    if (c.from >= trajectory.size() || c.to >= trajectory.size())
+      throw std::logic_error("map check: a closure names a scan beyond the trajectory");
+    const auto d = (-c.z) + ((-trajectory[c.from].pose) + trajectory[c.to].pose);
+    missed += d.norm() > tolerance;
+  }
+  return static_cast<double>(missed) / static_cast<double>(closures.size());
+}
+
+bool keep_refined(const MapCheckOptions& o, const MapScore& filter, const MapScore& refined, double filter_missed) {
+  return !refined.suspect(o) || refined.report.excess() <= filter.report.excess() + o.refine_margin ||
+         filter_missed > o.unclosed_share;
 }
 
 Json to_json(const MapCheckOptions& o, const MapScore& s, const std::vector<odometry::TimedPose>& trajectory) {

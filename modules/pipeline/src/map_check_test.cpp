@@ -61,3 +61,28 @@ TEST(MapCheck, DriftTooLargeToCloseIsSuspect) {
   EXPECT_TRUE(drift.suspect(o)) << pipeline::describe(o, drift, timed(truth));
   EXPECT_THROW(pipeline::score_map(o, log, timed(std::vector<CPose2D>(3))), std::logic_error);
 }
+
+// The refinement's map contradicts itself more than the filter's, but the
+// filter's trajectory misses most of the loops the refinement closed: its
+// map only looks consistent because its revisits never overlapped.
+TEST(MapCheck, AFilterThatMissesTheClosuresDoesNotWin) {
+  const auto truth = ring_path();
+  const auto log = log_of(scans_of(ring_world(), truth));
+  const auto drift = drifting_odometry(truth);
+  // Closures between the lap's start and its return, from the truth.
+  std::vector<pose_graph::Closure> closures;
+  for (std::size_t i = 0; i < 40; i += 5) {
+    const std::size_t j = truth.size() - 60 + i;
+    closures.push_back({i, j, truth[j] - truth[i]});
+  }
+  EXPECT_DOUBLE_EQ(pipeline::closures_missed(closures, timed(truth)), 0.0);
+  const double missed = pipeline::closures_missed(closures, timed(drift));
+  EXPECT_GT(missed, 0.5) << "odometry drifting 3 % misses the loop by metres";
+  pipeline::MapCheckOptions o;
+  pipeline::MapScore filter, refined;
+  filter.report.free_share = 0.01;   // the filter's map: little contradiction ...
+  refined.report.free_share = 0.08;  // ... the refinement's: more
+  EXPECT_FALSE(pipeline::keep_refined(o, filter, refined, 0.0));
+  EXPECT_TRUE(pipeline::keep_refined(o, filter, refined, missed));
+  EXPECT_THROW(pipeline::closures_missed(closures, timed(std::vector<CPose2D>(3))), std::logic_error);
+}

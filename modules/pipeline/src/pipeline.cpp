@@ -42,15 +42,10 @@ struct Run {
 /// Largest residuals of the final graph's closures on `trajectory`, worst
 /// first: where the map disagrees with the places the refinement matched.
 Json closure_residuals(const std::vector<pose_graph::Closure>& closures,
-                       const std::vector<odometry::TimedPose>& trajectory, std::size_t n, double* share_over_1m) {
+                       const std::vector<odometry::TimedPose>& trajectory, std::size_t n) {
   std::vector<std::pair<double, const pose_graph::Closure*>> r;
-  std::size_t over = 0;
-  for (const auto& cl : closures) {
-    const auto d = (-cl.z) + ((-trajectory[cl.from].pose) + trajectory[cl.to].pose);
-    r.emplace_back(d.norm(), &cl);
-    over += d.norm() > 1.0;
-  }
-  if (share_over_1m) *share_over_1m = closures.empty() ? 0.0 : double(over) / double(closures.size());
+  for (const auto& cl : closures)
+    r.emplace_back(((-cl.z) + ((-trajectory[cl.from].pose) + trajectory[cl.to].pose)).norm(), &cl);
   std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   Json out = Json::array();
   for (std::size_t i = 0; i < r.size() && i < n; ++i)
@@ -91,21 +86,23 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     run.stages["refine_s"] = refined.seconds;
     run.stages["peak_after_refine_mib"] = peak_rss_mib();
     run.refine = std::move(refined.summary);
-    if (check) refined_score = score_map(c.check, log, refined.trajectory);
-    kept_refined = !check || keep_refined(c.check, filter_score, refined_score);
     if (check) {
-      run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5, nullptr);
-      run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5, &filter_off);
+      refined_score = score_map(c.check, log, refined.trajectory);
+      filter_off = closures_missed(refined.closures, run.estimate);
+      run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5);
+      run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5);
       run.refine["filter_closures_off_by_1m_share"] = filter_off;
       filter_unclosed = filter_off > c.check.unclosed_share;
-      if (!kept_refined && filter_unclosed) {
-        kept_refined = true;
+    }
+    kept_refined = !check || keep_refined(c.check, filter_score, refined_score, filter_off);
+    if (check) {
+      if (kept_refined && refined_score.suspect(c.check) && filter_unclosed &&
+          !keep_refined(c.check, filter_score, refined_score))
         run.verdicts.push_back(
             "refine: the refined map contradicts its own scans more than the filter's, but the filter's trajectory misses " +
             std::to_string(std::lround(100 * filter_off)) +
             " % of the refinement's closures by more than 1 m (its loops are not closed): kept the refinement; both "
             "count as suspect");
-      }
     }
     if (kept_refined) {
       const auto t_map = Clock::now();
@@ -136,7 +133,7 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   // A rejected refinement leaves the map suspect too: the filter's map may
   // show no contradiction only because its revisits land where the first
   // visit saw nothing (drift too large to close).
-  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined) || (refine && filter_unclosed && refined_score.suspect(c.check));
+  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined);
   if (final_score.suspect(c.check))
     run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
                            ". Loops may be closed wrongly or not at all; check map.png near those scans");
