@@ -5,7 +5,7 @@
 // Usage:
 //   slam_consistency --log LOG.clf[.gz] --estimate TRAJ.tum [--lidar-x M] [--fov-deg 180]
 //                    [--local-travel-m 20] [--min-travel-m 0.15] [--min-turn-rad 0.1]
-//                    [--resolution-m 0.05] [--max-range-m 30] [--json OUT]
+//                    [--resolution-m 0.1] [--max-range-m 10] [--json OUT]
 // The trajectory holds one pose per scan, in scan order (slam_app's trajectory.tum).
 // Exit status: 0 success; 1 bad input (message names the file); 2 bad command line.
 #include <fstream>
@@ -21,13 +21,14 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: slam_consistency --log LOG.clf[.gz] --estimate TRAJ.tum [--lidar-x M] [--fov-deg 180]\n"
-    "                        [--local-travel-m 20] [--min-travel-m 0.15] [--min-turn-rad 0.1]\n                        [--resolution-m 0.05] [--max-range-m 30] [--json OUT]\n";
+    "                        [--local-travel-m 20] [--min-travel-m 0.15] [--min-turn-rad 0.1]\n                        [--resolution-m 0.1] [--max-range-m 10] [--json OUT]\n";
 
 int run(int argc, char** argv) {
   std::string log_path, estimate, json;
   slam::io::CarmenOptions co;
   slam::pose_graph::ConsistencyOptions o;
-  o.min_travel = 0.15, o.min_turn = 0.10;
+  // slam_app's [check] defaults (pipeline::MapCheckOptions).
+  o.resolution = 0.10, o.max_range = 10.0, o.min_travel = 0.15, o.min_turn = 0.10;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) {
