@@ -14,12 +14,13 @@ target_link_libraries(slam_relations PRIVATE slam_eval_lib)
 slam_warnings(slam_relations)
 
 slam_test(slam_eval_test
-  SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp src/relations_test.cpp
+  SOURCES src/trajectory_eval_test.cpp src/main_test.cpp src/real_data_test.cpp src/relations_test.cpp src/consistency_main_test.cpp
   LIBS slam_eval_lib slam::io)
 if(TARGET slam_eval_test)
-  add_dependencies(slam_eval_test slam_eval slam_relations)
+  add_dependencies(slam_eval_test slam_eval slam_relations slam_consistency)
   target_compile_definitions(slam_eval_test PRIVATE SLAM_EVAL_EXE="$<TARGET_FILE:slam_eval>"
-                                                    SLAM_RELATIONS_EXE="$<TARGET_FILE:slam_relations>")
+                                                    SLAM_RELATIONS_EXE="$<TARGET_FILE:slam_relations>"
+                                                    SLAM_CONSISTENCY_EXE="$<TARGET_FILE:slam_consistency>")
 endif()
 
 add_executable(slam_consistency src/consistency_main.cpp)
