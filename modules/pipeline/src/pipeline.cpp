@@ -7,12 +7,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "map_check.hpp"
+#include "initial_map.hpp"
+#include "localize_stage.hpp"
 #include "map_outputs.hpp"
 #include "refine_stage.hpp"
 #include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/format_detect.hpp"
 #include "slam/io/output_folder.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/pipeline/recording.hpp"
@@ -32,12 +36,31 @@ double peak_rss_mib() {
 /// The estimate through the stages, and what they report.
 struct Run {
   std::vector<odometry::TimedPose> estimate;
-  Json stages, slam, refine, texture, consistency;
+  Json stages, slam, refine, texture, localization, consistency;
   bool have_map = false;
   io::GeoRef map_geo;
   bool suspect = false;
   std::vector<std::string> verdicts;  // the map check's warnings
 };
+
+void warn(const Config& c, Recording& rec, const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) {
+    if (!c.quiet) std::cerr << "warning: " << w << "\n";
+    rec.log.warnings.push_back(w);
+  }
+}
+
+/// Localization on a saved map ([localize] map) instead of SLAM.
+void localize_on_map(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
+  if (rec.log.scans.empty()) io::fail(rec.log.source, "no laser scans to localize");
+  auto loc = run_localize_stage(c.localize, c.motion_noise, c.slam.filter.map.resolution, rec.log,
+                                rec.dead_reckoning, ctx);
+  run.estimate = std::move(loc.trajectory);
+  run.stages["localize_s"] = loc.seconds;
+  warn(c, rec, loc.warnings);
+  run.localization = std::move(loc.summary);
+  run.have_map = true, run.map_geo = loc.map_geo;
+}
 
 /// Largest residuals of the final graph's closures on `trajectory`, worst
 /// first: where the map disagrees with the places the refinement matched.
@@ -61,8 +84,21 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   const auto& log = rec.log;
   run.estimate = rec.dead_reckoning;  // replaced by the stages that run
   const bool with_lidar = c.input.use_lidar && !log.scans.empty();
+  if (!c.localize.map.empty()) return localize_on_map(c, rec, ctx, run);
+  // [slam] initial_map: the filter continues a saved map, from where the log starts in it.
+  std::optional<InitialMap> initial;
+  if (c.slam.enabled && with_lidar && !c.slam.initial_map.empty()) {
+    std::vector<std::string> ws;
+    initial = load_initial_map(c.slam.initial_map, c.slam.initial_pose, c.slam.filter.map, c.localize, c.motion_noise,
+                               log, rec.dead_reckoning, ws);
+    warn(c, rec, ws);
+    run.stages["initial_map_s"] = initial->seconds;
+    if (!c.quiet)
+      std::cerr << "continuing " << c.slam.initial_map << " from " << initial->pose << " (" << initial->found_by
+                << ")\n";
+  }
   if (c.slam.enabled && with_lidar) {
-    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx);
+    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx, initial ? &*initial : nullptr);
     run.estimate = std::move(slam.trajectory);
     // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
     if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
@@ -106,7 +142,8 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     }
     if (kept_refined) {
       const auto t_map = Clock::now();
-      run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx);
+      run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx,
+                                initial ? &initial->map : nullptr);
       run.stages["refined_map_s"] = seconds_since(t_map);
       run.have_map = true;
     }
@@ -166,6 +203,7 @@ Json summary(const Config& c, const Recording& rec, const Run& run, bool interru
   if (!run.slam.is_null()) j["slam"] = run.slam;
   if (!run.refine.is_null()) j["refine"] = run.refine;
   if (!run.consistency.is_null()) j["consistency"] = run.consistency;
+  if (!run.localization.is_null()) j["localization"] = run.localization;
   j["total_s"] = total_s;
   j["peak_rss_mib"] = peak_rss_mib();
   return j;
@@ -189,7 +227,17 @@ void Pipeline::run(const std::atomic<bool>* stop) {
 }
 
 void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop) {
-  const Config& c = config_;
+  Config c = config_;
+  if (c.input.format == "auto") {
+    c.input.format = io::detect_format(c.input.path);
+    if (c.input.format == "ece276a") c.input.dataset = io::detect_ece276a_dataset(c.input.path, c.input.dataset);
+  }
+  const bool localize = !c.localize.map.empty();
+  if (localize && !c.slam.initial_map.empty())
+    throw std::runtime_error("[localize] map and [slam] initial_map exclude each other: localize on a map, or continue it");
+  if ((localize || !c.slam.initial_map.empty()) && !c.input.use_lidar)
+    throw std::runtime_error(std::string(localize ? "[localize] map" : "[slam] initial_map") +
+                             " needs the lidar ([input] use_lidar = true)");
   const auto t_start = Clock::now();
   const RunContext ctx{output.staging(), c.quiet, stop};
   Recording rec = load_recording(c, stop);

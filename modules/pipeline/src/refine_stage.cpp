@@ -56,9 +56,10 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
 
 io::GeoRef rebuild_map(const rbpf::RbpfOptions& mapping, const io::SensorLog& log,
                        const std::vector<odometry::TimedPose>& trajectory,
-                       const std::vector<odometry::TimedPose>& odometry, const RunContext& run) {
+                       const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
+                       const rbpf::GridMap* base_map) {
   const auto map = rbpf::map_from_trajectory(log.scans, poses_of(trajectory), mapping.map, mapping.match,
-                                             mapping.update_distance, mapping.update_angle);
+                                             mapping.update_distance, mapping.update_angle, base_map);
   return write_map_outputs(run.dir, map, odometry, trajectory);
 }
 

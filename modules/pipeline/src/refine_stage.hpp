@@ -8,6 +8,10 @@
 #include "slam/pose_graph/refine.hpp"
 #include "stage.hpp"
 
+namespace slam::rbpf {
+class GridMap;
+}
+
 namespace slam::pipeline {
 
 struct RefineStageResult {
@@ -28,6 +32,7 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
 /// (write_map_outputs). Returns where it lies.
 io::GeoRef rebuild_map(const rbpf::RbpfOptions& mapping, const io::SensorLog& log,
                        const std::vector<odometry::TimedPose>& trajectory,
-                       const std::vector<odometry::TimedPose>& odometry, const RunContext& run);
+                       const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
+                       const rbpf::GridMap* base_map = nullptr);
 
 }  // namespace slam::pipeline

@@ -1,5 +1,7 @@
 #include "slam_stage.hpp"
 
+#include "initial_map.hpp"
+
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -116,10 +118,11 @@ void check_memory(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
 
 SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::MotionNoise& noise,
                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odometry_at_scans,
-                               const RunContext& run) {
+                               const RunContext& run, const InitialMap* initial) {
   const auto t_start = Clock::now();
   check_memory(o.filter, log, odometry_at_scans);
   rbpf::RbpfSlam slam(o.filter, noise);
+  if (initial) slam.start_from(initial->map, initial->pose);
   const std::string dir = run.dir + "/";
   std::filesystem::create_directories(dir);
   const std::size_t n = std::min(log.scans.size(), odometry_at_scans.size());
@@ -152,6 +155,11 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
   io::write_tum(dir + "trajectory_online.tum", to_tum(slam.online_trajectory()),
                 "online SLAM estimate (" + o.filter.online_estimate + " particle as known at each stamp)");
   result.summary = filter_summary(slam, out_of_order, result.map_geo);
+  if (initial)
+    result.summary["initial_map"] = {{"path", o.initial_map},
+                                     {"found_by", initial->found_by},
+                                     {"seconds", initial->seconds},
+                                     {"start_pose", {initial->pose.x(), initial->pose.y(), initial->pose.phi()}}};
   result.seconds = seconds_since(t_start);
   result.summary["seconds"] = result.seconds;
   const auto& st = slam.stats();

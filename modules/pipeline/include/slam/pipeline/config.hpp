@@ -32,6 +32,7 @@ struct Config {
   SlamStageOptions slam;
   RefineStageOptions refine;
   MapCheckOptions check;
+  LocalizeStageOptions localize;
   bool quiet = false;  ///< no progress or summary on stderr (not an ini key)
 };
 

@@ -1,0 +1,153 @@
+#pragma once
+
+namespace slam::localization {
+
+/// KLD-sampling (Fox 2003): after each resampling the particle count is the
+/// smallest that keeps the Kullback-Leibler distance between the particle
+/// set and the true posterior below `epsilon` with probability 1 - `delta`,
+/// counted over bins of the pose space, within [min_particles, max_particles].
+struct KldOptions {
+  int min_particles = 500;
+  int max_particles = 100000;  ///< the ceiling
+  double epsilon = 0.02;
+  double delta = 0.01;
+  double bin_xy = 0.25;   ///< m
+  double bin_theta = 0.175;  ///< rad (10 degrees)
+};
+
+/// Augmented MCL (Thrun et al., Probabilistic Robotics, table 8.3): short-
+/// and long-term averages of the measurement quality; when the short one
+/// falls below the long one, a share 1 - fast/slow of the resampled
+/// particles is drawn uniformly over the map's free space instead.
+struct RecoveryOptions {
+  bool enabled = true;
+  double alpha_slow = 0.01;   ///< per update (0.2 m): a memory of ~20 m of travel
+  double alpha_fast = 0.2;    ///< per update: ~1 m
+  double max_share = 0.5;     ///< at most this share of a resampling is random
+  /// Inject only once fast < threshold * slow: the quality's ordinary noise
+  /// (clutter, glass, people) then injects nothing.
+  double threshold = 0.8;
+};
+
+/// When the particle cloud counts as converged, and when as ambiguous.
+struct ConvergenceOptions {
+  double cluster_xy = 0.5;       ///< m; cluster bins (particles in touching bins form one cluster)
+  double cluster_theta = 0.35;   ///< rad
+  double min_weight = 0.9;       ///< the main cluster holds at least this share of the weight...
+  double max_xy_std = 0.25;      ///< m; ...is this compact in position...
+  double max_theta_std = 0.1;    ///< rad; ...and heading...
+  double min_quality = 0.45;     ///< ...and explains the scan this well (0..1)...
+  int updates = 3;               ///< ...for this many updates in a row
+  /// A second cluster with at least this share of the weight makes the cloud ambiguous.
+  double ambiguous_weight = 0.1;
+  /// Such a cluster also becomes a component of its own (a rival, with
+  /// rival_particles), resampled within itself and weighted by its evidence
+  /// (a mixture particle filter, Vermaak et al. 2003): chance cannot make
+  /// the filter drop one of two places that fit alike, only the scans can.
+  /// A component whose share of the belief falls below rival_min_share ends.
+  /// Places with at least rival_spawn_share of the belief, or whose best
+  /// particle fits within rival_fit_margin of the main place's best, split
+  /// off while the search goes on (at most max_rivals at a time).
+  int rival_particles = 300;
+  int max_rivals = 8;
+  double rival_spawn_share = 0.02;
+  double rival_fit_margin = 0.3;
+  double rival_min_share = 1e-3;
+  /// Per update, the log-shares of the places move this part of the way
+  /// back towards even (a memory of about 1 / share_forgetting updates).
+  double share_forgetting = 0.05;
+};
+
+/// Monte-Carlo localization on a known map.
+struct LocalizerOptions {
+  unsigned long long seed = 1;    ///< same seed, same result
+  double update_distance = 0.2;   ///< m of odometry travel between filter updates
+  double update_angle = 0.1;      ///< rad of odometry rotation between filter updates
+  double resample_threshold = 0.5;  ///< resample when ESS < this share of the particles
+  /// Likelihood tempering: an update whose weights would leave fewer than
+  /// this share of the particles effective (ESS) takes its likelihood to the
+  /// power 1 / T, T chosen so they do not. A first scan against 30 000
+  /// scattered particles otherwise keeps one of them and with it one of two
+  /// equally good places; several scans then decide, as they should.
+  double min_ess_share = 0.05;
+  /// Global localization: particles spread over the free space. Dense
+  /// enough that each of two look-alike places gets particles that fit it.
+  int global_particles = 100000;
+  int tracking_particles = 2000;  ///< tracking from a given pose
+  KldOptions kld;
+  RecoveryOptions recovery;
+  ConvergenceOptions convergence;
+};
+
+/// Throws std::invalid_argument naming the first bad field.
+void check(const LocalizerOptions& o);
+
+/// The saved map as the filter reads it (FieldMap): a likelihood field of
+/// the occupied cells and the free space a robot can stand in.
+struct FieldOptions {
+  double occupied_threshold = 0.65;  ///< p(occupied) above: an obstacle
+  double free_threshold = 0.35;      ///< p(occupied) below: seen free
+  double clearance = 0.15;           ///< m; free cells closer to an obstacle hold no particles
+  double sigma = 0.1;                ///< m; spread of an end point around the nearest obstacle
+  double z_hit = 0.9;                ///< weight of the field in a point's likelihood...
+  double z_rand = 0.1;               ///< ...and of a flat floor (points the map does not explain)
+  /// The scan counts as this many independent beams: log-likelihood = beams x
+  /// the mean per-point log-likelihood (neighbouring beams are correlated).
+  double beams = 20;
+  double point_spacing = 0.1;  ///< m; end points closer than this to a kept one are dropped...
+  int max_points = 120;        ///< ...and at most this many are used, evenly over the scan
+  double min_range = 0.1;      ///< m; shorter returns are not used
+  double max_range = 20.0;     ///< m; longer returns are not used (far points are noisy)
+  bool refine = true;          ///< a converged estimate is refined on the field (Gauss-Newton)
+  int refine_iterations = 8;
+  double refine_sigma = 0.3;   ///< std of (1 - field) per point in the refinement
+};
+
+/// The [localize] keys of the filter (the seed is the caller's).
+template <class Keys>
+void declare_options(Keys& k, LocalizerOptions& o) {
+  k.add("update_distance", o.update_distance, "Odometry travel (m) between filter updates.");
+  k.add("update_angle", o.update_angle, "Odometry rotation (rad) between filter updates.");
+  k.add("resample_threshold", o.resample_threshold, "Resample when ESS < this share of the particles.");
+  k.add("global_particles", o.global_particles, "Particles spread over the free space (global).");
+  k.add("tracking_particles", o.tracking_particles, "Particles around the initial pose (tracking).");
+  k.add("min_particles", o.kld.min_particles, "KLD-sampling: fewest particles.");
+  k.add("max_particles", o.kld.max_particles, "KLD-sampling: the ceiling.");
+  k.add("kld_epsilon", o.kld.epsilon, "KLD-sampling: bound on the KL distance to the posterior.");
+  k.add("kld_delta", o.kld.delta, "KLD-sampling: the bound holds with probability 1 - kld_delta.");
+  k.add("kld_bin_xy", o.kld.bin_xy, "KLD-sampling: bin size in x and y (m).");
+  k.add("kld_bin_yaw", o.kld.bin_theta, "KLD-sampling: bin size in heading (rad).");
+  k.add("recovery", o.recovery.enabled, "Augmented MCL: inject random particles when the scan fit collapses (kidnapping).");
+  k.add("recovery_alpha_slow", o.recovery.alpha_slow, "Long-term average rate of the fit, per update.");
+  k.add("recovery_alpha_fast", o.recovery.alpha_fast, "Short-term average rate of the fit, per update.");
+  k.add("recovery_threshold", o.recovery.threshold, "Inject once the short-term fit falls below this share of the long-term one.");
+  k.add("recovery_max_share", o.recovery.max_share, "At most this share of a resampling is random.");
+  k.add("converged_weight", o.convergence.min_weight, "Converged: the main cluster holds at least this share of the weight...");
+  k.add("converged_xy_std", o.convergence.max_xy_std, "...its position spread is below this (m)...");
+  k.add("converged_yaw_std", o.convergence.max_theta_std, "...its heading spread below this (rad)...");
+  k.add("converged_fit", o.convergence.min_quality, "...and the map explains at least this share of the scan there (0..1)...");
+  k.add("converged_updates", o.convergence.updates, "...for this many updates in a row.");
+  k.add("cluster_xy", o.convergence.cluster_xy, "Cluster bins (m): particles in touching bins are one cluster.");
+  k.add("cluster_yaw", o.convergence.cluster_theta, "Cluster bins in heading (rad).");
+  k.add("ambiguous_weight", o.convergence.ambiguous_weight, "A second cluster with at least this share of the weight makes the estimate ambiguous.");
+}
+
+template <class Keys>
+void declare_options(Keys& k, FieldOptions& o) {
+  k.add("occupied_threshold", o.occupied_threshold, "Map cells with p(occupied) above this are obstacles.");
+  k.add("free_threshold", o.free_threshold, "Map cells with p(occupied) below this are free space.");
+  k.add("clearance", o.clearance, "No particle starts closer than this to an obstacle (m).");
+  k.add("sigma", o.sigma, "Likelihood field: std of an end point around the nearest obstacle (m).");
+  k.add("z_hit", o.z_hit, "Likelihood field: weight of the field in a point's likelihood.");
+  k.add("z_rand", o.z_rand, "Likelihood field: weight of a flat floor (points the map does not explain).");
+  k.add("beams", o.beams, "The scan counts as this many independent beams.");
+  k.add("point_spacing", o.point_spacing, "End points closer than this to a kept one are dropped (m).");
+  k.add("max_points", o.max_points, "At most this many end points per scan.");
+  k.add("min_range", o.min_range, "Shorter returns are not used (m).");
+  k.add("max_range", o.max_range, "Longer returns are not used (m).");
+  k.add("refine", o.refine, "Refine the converged estimate on the likelihood field (Gauss-Newton).");
+  k.add("refine_iterations", o.refine_iterations, "Refinement steps.");
+  k.add("refine_sigma", o.refine_sigma, "Refinement: std of (1 - field) per end point.");
+}
+
+}  // namespace slam::localization
