@@ -50,14 +50,17 @@ int main(int argc, char** argv) {
   CLI::App cli{"slam_app: particle-filter SLAM from a recorded run, driven by one ini file (MRPT's dialect)."};
   std::string ini_path, out_dir;
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, strict = false, suspect = false;
   cli.add_option("--ini", ini_path, "Configuration; relative paths in it resolve against its folder")->required();
   cli.add_option("--out", out_dir, "Output folder (overrides [output] dir)");
   cli.add_option("--set", sets, "Override any ini key: SECTION.KEY=VALUE (repeatable); relative paths resolve "
                                 "against the working directory")
       ->take_all()
       ->expected(1);
-  cli.add_flag("--quiet", quiet, "No progress or summary on stderr");
+  cli.add_flag("--quiet", quiet, "No progress or summary on stderr (warnings about the map still print)");
+  cli.add_flag("--strict", strict,
+               "Exit with code 3 when the map check finds the map suspect; the outputs are still written "
+               "(same as --set check.strict=true)");
   cli.add_flag_callback("--help-ini", [] {
     slam::pipeline::Config defaults;
     slam::pipeline::option_table(defaults).print_ini(std::cout, "slam_app");
@@ -70,8 +73,14 @@ int main(int argc, char** argv) {
     auto config = slam::pipeline::load_config(ini_path, sets);
     if (!out_dir.empty()) config.output.dir = out_dir;
     config.quiet = quiet;
+    if (strict) config.check.strict = true;
+    strict = config.check.strict;
     try {
-      slam::parallel::Arena(config.run.threads).run([&] { slam::pipeline::Pipeline(config).run(&g_stop); });
+      slam::parallel::Arena(config.run.threads).run([&] {
+        slam::pipeline::Pipeline pipeline(config);
+        pipeline.run(&g_stop);
+        suspect = pipeline.suspect();
+      });
     } catch (const std::bad_alloc&) {
       throw slam::io::InputError(config.input.path +
                                  ": out of memory while processing it (lower [slam] particles or raise [slam] "
@@ -90,6 +99,10 @@ int main(int argc, char** argv) {
   if (g_stop) {
     std::cerr << "interrupted (" << signal_name() << "): outputs cover the part processed\n";
     return signal_exit_code();
+  }
+  if (suspect && strict) {
+    std::cerr << "slam_app: the map is suspect (see the warning above): exit code 3 (--strict)\n";
+    return 3;
   }
   return 0;
 }

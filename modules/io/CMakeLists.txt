@@ -22,6 +22,7 @@ add_library(slam_io
   src/tum.cpp
   src/map_image.cpp
   src/carmen.cpp
+  src/carmen_writer.cpp
   src/rawlog.cpp
   src/ros_messages.cpp
   src/bag_file.cpp
@@ -44,7 +45,7 @@ slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io Pk
 slam_test(io_ece276a_test SOURCES src/ece276a_test.cpp LIBS slam::io)
 slam_test(io_tum_test SOURCES src/tum_test.cpp LIBS slam::io)
 slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
-slam_test(io_carmen_test SOURCES src/carmen_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_carmen_test SOURCES src/carmen_test.cpp src/carmen_writer_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
 slam_test(io_occupancy_grid_test SOURCES src/occupancy_grid_test.cpp src/format_detect_test.cpp LIBS slam::io mrpt::maps ZLIB::ZLIB)
 slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp LIBS slam::io ZLIB::ZLIB)

@@ -10,6 +10,7 @@ add_library(slam_pipeline
   src/map_outputs.cpp
   src/slam_stage.cpp
   src/refine_stage.cpp
+  src/map_check.cpp
   src/texture_stage.cpp
   src/localize_stage.cpp
   src/initial_map.cpp
@@ -25,3 +26,8 @@ slam_warnings(slam_pipeline)
 slam_test(pipeline_test
   SOURCES src/config_test.cpp src/slam_stage_test.cpp src/texture_stage_test.cpp
   LIBS slam::pipeline slam::parallel nlohmann_json::nlohmann_json)
+slam_test(pipeline_map_check_test SOURCES src/map_check_test.cpp LIBS slam::pipeline nlohmann_json::nlohmann_json)
+if(TARGET pipeline_map_check_test)
+  # The synthetic worlds of the pose-graph tests.
+  target_include_directories(pipeline_map_check_test PRIVATE ${CMAKE_SOURCE_DIR}/modules/pose_graph/src)
+endif()

@@ -12,6 +12,7 @@ add_library(slam_pose_graph
   src/optimizer.cpp
   src/non_keyframe_pass.cpp
   src/refine.cpp
+  src/consistency.cpp
 )
 add_library(slam::pose_graph ALIAS slam_pose_graph)
 target_include_directories(slam_pose_graph PUBLIC include)
@@ -19,3 +20,4 @@ target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE slam:
 slam_warnings(slam_pose_graph)
 
 slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph slam::parallel)
+slam_test(pose_graph_consistency_test SOURCES src/consistency_test.cpp LIBS slam::pose_graph)

@@ -21,6 +21,7 @@ config::OptionTable option_table(Config& c) {
   t.add_section("texture", "Floor texture map from the RGB-D frames (with [input] use_camera = true).", c.texture);
   t.add_section("slam", "Rao-Blackwellised particle filter SLAM over the lidar scans.", c.slam);
   t.add_section("refine", "Optional pose-graph refinement of the filter's trajectory (loop closures).", c.refine);
+  t.add_section("check", "Map consistency: does the final map contradict its own scans? (README: Is the map right?)", c.check);
   t.add_section("localize", "Monte-Carlo localization on a saved map instead of SLAM (set map to switch it on).", c.localize);
   return t;
 }

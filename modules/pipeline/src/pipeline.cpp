@@ -2,10 +2,14 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
+#include "map_check.hpp"
 #include "initial_map.hpp"
 #include "localize_stage.hpp"
 #include "map_outputs.hpp"
@@ -32,10 +36,12 @@ double peak_rss_mib() {
 /// The estimate through the stages, and what they report.
 struct Run {
   std::vector<odometry::TimedPose> estimate;
-  Json stages, slam, refine, texture, localization;
+  Json stages, slam, refine, texture, localization, consistency;
   bool have_map = false;
   io::GeoRef map_geo;
   std::vector<std::uint8_t> map_cells;  ///< map.pgm's pixels (the texture paints only free cells)
+  bool suspect = false;
+  std::vector<std::string> verdicts;  // the map check's warnings
 };
 
 void warn(const Config& c, Recording& rec, const std::vector<std::string>& warnings) {
@@ -57,7 +63,24 @@ void localize_on_map(const Config& c, Recording& rec, const RunContext& ctx, Run
   run.have_map = true, run.map_geo = loc.map_geo;
 }
 
-/// The filter over the scans, then the pose graph and the map rebuilt on it.
+/// Largest residuals of the final graph's closures on `trajectory`, worst
+/// first: where the map disagrees with the places the refinement matched.
+Json closure_residuals(const std::vector<pose_graph::Closure>& closures,
+                       const std::vector<odometry::TimedPose>& trajectory, std::size_t n) {
+  std::vector<std::pair<double, const pose_graph::Closure*>> r;
+  for (const auto& cl : closures)
+    r.emplace_back(((-cl.z) + ((-trajectory[cl.from].pose) + trajectory[cl.to].pose)).norm(), &cl);
+  std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  Json out = Json::array();
+  for (std::size_t i = 0; i < r.size() && i < n; ++i)
+    out.push_back({{"from_scan", r[i].second->from}, {"to_scan", r[i].second->to}, {"m", r[i].first},
+                   {"t", trajectory[r[i].second->to].t}});
+  return out;
+}
+
+/// The filter over the scans, then the pose graph and the map rebuilt on it;
+/// the map check scores the filter's map and the refined one, and keeps the
+/// refinement only when it does not make the map contradict itself more.
 void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
   const auto& log = rec.log;
   run.estimate = rec.dead_reckoning;  // replaced by the stages that run
@@ -81,6 +104,7 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
     // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
     if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
     run.stages["slam_s"] = slam.seconds;
+    run.stages["peak_after_slam_mib"] = peak_rss_mib();
     run.slam = std::move(slam.summary);
     run.have_map = true, run.map_geo = slam.map_geo, run.map_cells = std::move(slam.map_cells);
   } else if (c.slam.enabled) {
@@ -98,15 +122,81 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
                   "); not written: trajectory_filter.tum; the estimate is the " +
                   (run_slam ? "filter's" : "dead reckoning")});
   }
-  if (!run_slam || !c.refine.enabled || ctx.stopped() || !one_pose_per_scan) return;
-  io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
-  auto refined = run_refine_stage(c.refine, c.slam.filter, log, run.estimate, rec.dead_reckoning, ctx,
-                                  initial ? &initial->map : nullptr);
-  run.estimate = std::move(refined.trajectory);
-  run.stages["refine_s"] = refined.seconds;
-  run.stages["refined_map_s"] = refined.map_seconds;
-  run.refine = std::move(refined.summary);
-  run.have_map = true, run.map_geo = refined.map_geo, run.map_cells = std::move(refined.map_cells);
+  const bool check = c.check.enabled && c.slam.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
+  if (!check && (!c.slam.enabled || !c.refine.enabled || !with_lidar || ctx.stopped() || !one_pose_per_scan)) return;
+  MapScore filter_score, refined_score;
+  if (check) filter_score = score_map(c.check, log, run.estimate);
+  const bool refine = c.slam.enabled && c.refine.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
+  bool kept_refined = false, filter_unclosed = false;
+  double filter_off = 0;  // share of the refinement's closures the filter's trajectory misses by more than 1 m
+  RefineStageResult refined;
+  if (refine) {
+    io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
+    refined = run_refine_stage(c.refine, log, run.estimate, rec.dead_reckoning);
+    run.stages["refine_s"] = refined.seconds;
+    run.stages["peak_after_refine_mib"] = peak_rss_mib();
+    run.refine = std::move(refined.summary);
+    if (check) {
+      refined_score = score_map(c.check, log, refined.trajectory);
+      filter_off = closures_missed(refined.closures, run.estimate);
+      run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5);
+      run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5);
+      run.refine["filter_closures_off_by_1m_share"] = filter_off;
+      filter_unclosed = filter_off > c.check.unclosed_share;
+    }
+    kept_refined = !check || keep_refined(c.check, filter_score, refined_score, filter_off);
+    if (check) {
+      if (kept_refined && refined_score.suspect(c.check) && filter_unclosed &&
+          !keep_refined(c.check, filter_score, refined_score))
+        run.verdicts.push_back(
+            "refine: the refined map contradicts its own scans more than the filter's, but the filter's trajectory misses " +
+            std::to_string(std::lround(100 * filter_off)) +
+            " % of the refinement's closures by more than 1 m (its loops are not closed): kept the refinement; both "
+            "count as suspect");
+    }
+    if (kept_refined) {
+      const auto t_map = Clock::now();
+      run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx,
+                                initial ? &initial->map : nullptr, &run.map_cells);
+      run.stages["refined_map_s"] = seconds_since(t_map);
+      run.have_map = true;
+    }
+  }
+  if (!check) {
+    run.estimate = std::move(refined.trajectory);
+    return;
+  }
+  if (refine && !kept_refined) {
+    // A refinement that contradicts its own scans more than the filter's map
+    // did (a wrong closure) is not returned as the result.
+    io::write_tum(ctx.dir + "/trajectory_refined.tum", to_tum(refined.trajectory),
+                  "the rejected refinement (its map is less consistent than the filter's)");
+    char b[200];
+    std::snprintf(b, sizeof b, "%.1f %% excess against the filter's %.1f %%; the filter's trajectory misses %.0f %% of the refinement's closures by more than 1 m",
+                  100 * refined_score.report.excess(), 100 * filter_score.report.excess(), 100 * filter_off);
+    run.verdicts.push_back("refine: the refined map contradicts its own scans more than the filter's (" + std::string(b) +
+                           "); kept the filter's trajectory and map (the refinement is in trajectory_refined.tum), which may not "
+                           "close its loops: the map counts as suspect");
+  }
+  const MapScore& final_score = kept_refined ? refined_score : filter_score;
+  if (kept_refined) run.estimate = std::move(refined.trajectory);
+  run.stages["check_s"] = filter_score.seconds + refined_score.seconds;
+  // A rejected refinement leaves the map suspect too: the filter's map may
+  // show no contradiction only because its revisits land where the first
+  // visit saw nothing (drift too large to close).
+  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined);
+  if (final_score.suspect(c.check))
+    run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
+                           ". Loops may be closed wrongly or not at all; check map.png near those scans");
+  if (run.suspect && !c.check.strict) run.verdicts.back() += " (--strict makes this exit code 3)";
+  run.consistency = {{"kept", kept_refined ? "refined" : "filter"},
+                     {"suspect", run.suspect},
+                     {"max_excess", c.check.max_excess},
+                     {"final", to_json(c.check, final_score, run.estimate)}};
+  if (refine) {
+    run.consistency["filter"] = to_json(c.check, filter_score, run.estimate);
+    run.consistency["refined"] = to_json(c.check, refined_score, run.estimate);
+  }
 }
 
 Json summary(const Config& c, const Recording& rec, const Run& run, bool interrupted, double total_s) {
@@ -126,6 +216,7 @@ Json summary(const Config& c, const Recording& rec, const Run& run, bool interru
   if (!run.texture.is_null()) j["texture"] = run.texture;
   if (!run.slam.is_null()) j["slam"] = run.slam;
   if (!run.refine.is_null()) j["refine"] = run.refine;
+  if (!run.consistency.is_null()) j["consistency"] = run.consistency;
   if (!run.localization.is_null()) j["localization"] = run.localization;
   j["total_s"] = total_s;
   j["peak_rss_mib"] = peak_rss_mib();
@@ -174,6 +265,11 @@ void Pipeline::run_into(io::OutputFolder& output, const std::atomic<bool>* stop)
   if (!c.quiet)
     for (const auto& w : rec.log.warnings) std::cerr << "warning: " << w << "\n";
   estimate_trajectory(c, rec, ctx, run);
+  suspect_ = run.suspect;
+  for (const auto& v : run.verdicts) {
+    std::cerr << "warning: " << v << "\n";  // even with --quiet: the result is in question
+    rec.log.warnings.push_back(v);
+  }
 
   auto t0 = Clock::now();
   const std::string dir = ctx.dir + "/";

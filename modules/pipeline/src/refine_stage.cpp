@@ -17,6 +17,7 @@ Json refine_summary(const pose_graph::RefineStats& st) {
           {"loop_closures_tested", st.loop_closures_tested},
           {"loop_closures_accepted", st.loop_closures_accepted},
           {"loop_closures_rejected", st.loop_closures_rejected},
+          {"loop_closures_active", st.closures.size()},
           {"optimizations", st.optimizations},
           {"seconds", st.seconds},
           {"sequential_s", st.seconds_sequential},
@@ -34,10 +35,9 @@ std::vector<mrpt::poses::CPose2D> poses_of(const std::vector<odometry::TimedPose
 
 }  // namespace
 
-RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::RbpfOptions& mapping,
-                                   const io::SensorLog& log, const std::vector<odometry::TimedPose>& estimate,
-                                   const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
-                                   const rbpf::GridMap* base_map) {
+RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::SensorLog& log,
+                                   const std::vector<odometry::TimedPose>& estimate,
+                                   const std::vector<odometry::TimedPose>& odometry) {
   if (estimate.size() != log.scans.size() || odometry.size() != log.scans.size())
     throw std::logic_error("refine: the estimate and the odometry must hold one pose per scan");
   std::vector<double> stamps;
@@ -50,12 +50,17 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const rbpf::Rbpf
   for (std::size_t i = 0; i < refined.size(); ++i) r.trajectory.push_back({estimate[i].t, refined[i]});
   r.seconds = st.seconds;
   r.summary = refine_summary(st);
-  const auto t_map = Clock::now();
-  const auto map = rbpf::map_from_trajectory(log.scans, refined, mapping.map, mapping.match, mapping.update_distance,
-                                             mapping.update_angle, base_map);
-  r.map_geo = write_map_outputs(run.dir, map, odometry, r.trajectory, &r.map_cells);
-  r.map_seconds = seconds_since(t_map);
+  r.closures = std::move(st.closures);
   return r;
+}
+
+io::GeoRef rebuild_map(const rbpf::RbpfOptions& mapping, const io::SensorLog& log,
+                       const std::vector<odometry::TimedPose>& trajectory,
+                       const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
+                       const rbpf::GridMap* base_map, std::vector<std::uint8_t>* cells) {
+  const auto map = rbpf::map_from_trajectory(log.scans, poses_of(trajectory), mapping.map, mapping.match,
+                                             mapping.update_distance, mapping.update_angle, base_map);
+  return write_map_outputs(run.dir, map, odometry, trajectory, cells);
 }
 
 }  // namespace slam::pipeline

@@ -56,6 +56,8 @@ void build_graph(Graph& graph, const MotionPrediction& prediction, const RefineO
   st.submaps = submaps.size();
   if (pending || st.loop_closures_accepted > 0)
     timed(st.seconds_optimize, [&] { optimize(graph, o, o.final_optimizer_iterations, kFinalRejectionRounds, st); });
+  for (const auto& e : graph.edges)
+    if (e.loop && e.active) st.closures.push_back({graph.keyframes[e.from].scan, graph.keyframes[e.to].scan, e.z});
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ void usage(std::FILE* f) {
                "usage: slam_sim --ini config/sim/<world>.ini --out DIR [--seed N] [--set SECTION.KEY=VALUE]...\n"
                "                [--threads N] [--quiet]\n"
                "  --ini FILE    world and scenario (MRPT ini dialect; see config/sim/*.ini)\n"
-               "  --set S.K=V   replaces (or adds) key K of section [S] (repeatable), e.g. motion.laps=2\n"
+               "  --set S.K=V   replaces (or adds) key K of section [S] (repeatable), e.g. lidar.beams=1081\n"
                "  --out DIR     output folder (created; files of an earlier run are replaced)\n"
                "  --seed N      overrides [world] seed (all noise streams derive from it)\n"
                "  --threads N   worker threads (default: all cores)\n"

@@ -31,6 +31,7 @@ struct Config {
   TextureStageOptions texture;
   SlamStageOptions slam;
   RefineStageOptions refine;
+  MapCheckOptions check;
   LocalizeStageOptions localize;
   bool quiet = false;  ///< no progress or summary on stderr (not an ini key)
 };

@@ -26,10 +26,14 @@ class Pipeline {
   /// Throws on bad input (io::InputError naming the file and the problem),
   /// Interrupted (recording.hpp) when stopped before there is anything to write.
   void run(const std::atomic<bool>* stop = nullptr);
+  /// After run(): the map check ([check]) found the final map suspect (it
+  /// contradicts its own scans, or the refinement was rejected).
+  bool suspect() const { return suspect_; }
 
  private:
   void run_into(io::OutputFolder& output, const std::atomic<bool>* stop);
   Config config_;
+  bool suspect_ = false;
 };
 
 }  // namespace slam::pipeline

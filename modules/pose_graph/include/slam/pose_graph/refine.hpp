@@ -14,6 +14,12 @@ namespace slam::pose_graph {
 /// closures against frozen submaps found by a branch-and-bound correlative
 /// search, Levenberg-Marquardt graph optimisation (MRPT SPA) with rejection
 /// of closures that the optimised graph does not support.
+/// A loop closure in the final graph: the pose of scan `to` in the frame of scan `from`.
+struct Closure {
+  std::size_t from = 0, to = 0;
+  mrpt::poses::CPose2D z;
+};
+
 struct RefineStats {
   std::size_t scans = 0;
   std::size_t keyframes = 0;
@@ -24,6 +30,7 @@ struct RefineStats {
   std::size_t loop_closures_accepted = 0; ///< passed score and degeneracy checks
   std::size_t loop_closures_rejected = 0; ///< later dropped as inconsistent with the graph
   std::size_t optimizations = 0;
+  std::vector<Closure> closures;          ///< the closures active after the final optimisation
   double seconds = 0;                     ///< wall time of refine_trajectory, of which:
   double seconds_sequential = 0, seconds_loops = 0, seconds_optimize = 0, seconds_non_keyframes = 0;
 };
