@@ -169,10 +169,11 @@ def carmen_table(doc):
             mcol = f"failed [{m['run']}]"
         else:
             mf = m.get("final")
-            mcol = (f"{m['wall_s']:.1f} ({m['wall_s'] / x['wall_s']:.1f}x ours)" +
-                    (f", {mf['trans_m']:.3f} / {mf['rot_deg']:.2f}" if mf else ""))
+            # A speed ratio only between runs of one invocation (same machine load).
+            ratio = f" ({m['wall_s'] / x['wall_s']:.1f}x ours)" if m["run"] == x["run"] else ""
+            mcol = (f"{m['wall_s']:.1f}{ratio}" + (f", {mf['trans_m']:.3f} / {mf['rot_deg']:.2f}" if mf else ""))
             if m["run"] != x["run"]:
-                mcol += f" [{m['run']}]"
+                mcol += f" [{m['run']}: another run, no speed ratio]"
         cells = [name, f"{x['scans']:,}".replace(",", " "), f"{x['data_s']:,.0f}".replace(",", " "),
                  f"{x['wall_s']:.1f} ({x['data_s'] / x['wall_s']:.0f}x)", f"{x['peak_rss_mib']:.0f}",
                  pm(x.get("final")), pr(x.get("final")), filt, mcol, f"[{x['run']}]"]
