@@ -48,11 +48,16 @@ target_link_libraries(fuzz_io PUBLIC ${IO_LIBS} PkgConfig::LIBDEFLATE fastcdr)
 target_compile_options(fuzz_io PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io PUBLIC ${SANITIZE})
 
+# fuzz_NAME from fuzz_NAME.cpp over the instrumented parser library LIB.
+function(fuzz_target name lib)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ${lib})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
 foreach(target npy npz carmen cdr png)
-  add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE fuzz_io)
-  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  fuzz_target(${target} fuzz_io)
 endforeach()
 
 # The rawlog reader without AddressSanitizer: MRPT's deserialisers size
@@ -71,10 +76,7 @@ target_include_directories(fuzz_io_rawlog PUBLIC ${IO}/include)
 target_link_libraries(fuzz_io_rawlog PUBLIC ${IO_LIBS})
 target_compile_options(fuzz_io_rawlog PUBLIC ${SANITIZE_UB} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io_rawlog PUBLIC ${SANITIZE_UB})
-add_executable(fuzz_rawlog fuzz_rawlog.cpp)
-target_link_libraries(fuzz_rawlog PRIVATE fuzz_io_rawlog)
-target_compile_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_rawlog PRIVATE -fsanitize=fuzzer)
+fuzz_target(rawlog fuzz_io_rawlog)
 
 # The bag readers (ROS 1 through the uninstrumented rosbag_storage, ROS 2
 # through sqlite3 + Fast-CDR): our code instrumented, the libraries sanitised
@@ -91,10 +93,7 @@ target_include_directories(fuzz_io_bag PUBLIC ${IO}/include PRIVATE ${ROS1_INCLU
 target_link_libraries(fuzz_io_bag PUBLIC ${IO_LIBS} fastcdr SQLite::SQLite3 ${ROS1_LIBRARIES})
 target_compile_options(fuzz_io_bag PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io_bag PUBLIC ${SANITIZE})
-add_executable(fuzz_bag fuzz_bag.cpp)
-target_link_libraries(fuzz_bag PRIVATE fuzz_io_bag)
-target_compile_options(fuzz_bag PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_bag PRIVATE -fsanitize=fuzzer)
+fuzz_target(bag fuzz_io_bag)
 
 # Writes the seed corpora (small valid inputs) with the io writers; not
 # instrumented.

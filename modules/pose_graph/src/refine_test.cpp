@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "slam/parallel/parallel.hpp"
+#include "test_world.hpp"
 
 namespace {
 
@@ -15,97 +16,7 @@ using mrpt::poses::CPose2D;
 using slam::pose_graph::refine_trajectory;
 using slam::pose_graph::RefineOptions;
 using slam::pose_graph::RefineStats;
-using Scans = std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr>;
-
-struct Segment {
-  double x0, y0, x1, y1;
-};
-
-/// Box outline as four segments.
-void add_box(std::vector<Segment>& w, double x0, double y0, double x1, double y1) {
-  w.push_back({x0, y0, x1, y0}), w.push_back({x1, y0, x1, y1});
-  w.push_back({x1, y1, x0, y1}), w.push_back({x0, y1, x0, y0});
-}
-
-/// Analytic ray casting: 181 beams over the front 180 deg of a laser mounted
-/// 0.1 m ahead of the robot centre.
-mrpt::obs::CObservation2DRangeScan::Ptr cast(const std::vector<Segment>& world, const CPose2D& robot) {
-  auto scan = mrpt::obs::CObservation2DRangeScan::Create();
-  scan->aperture = static_cast<float>(M_PI);
-  scan->rightToLeft = true;
-  scan->maxRange = 30.f;
-  scan->sensorPose = mrpt::poses::CPose3D(0.1, 0, 0, 0, 0, 0);
-  const int n = 181;
-  scan->resizeScan(n);
-  const CPose2D laser = robot + CPose2D(0.1, 0, 0);
-  for (int i = 0; i < n; ++i) {
-    const double a = laser.phi() - M_PI / 2 + M_PI * i / (n - 1), dx = std::cos(a), dy = std::sin(a);
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& s : world) {
-      const double ex = s.x1 - s.x0, ey = s.y1 - s.y0, den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double qx = s.x0 - laser.x(), qy = s.y0 - laser.y();
-      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
-      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
-    }
-    const bool ok = best < 29.0;
-    scan->setScanRange(i, ok ? static_cast<float>(best) : 30.f);
-    scan->setScanRangeValidity(i, ok);
-  }
-  return scan;
-}
-
-/// Poses along the waypoints: 0.1 m steps, turning on the spot at corners.
-std::vector<CPose2D> drive(const std::vector<std::pair<double, double>>& wp) {
-  std::vector<CPose2D> out;
-  double heading = std::atan2(wp[1].second - wp[0].second, wp[1].first - wp[0].first);
-  for (std::size_t k = 0; k + 1 < wp.size(); ++k) {
-    const double dx = wp[k + 1].first - wp[k].first, dy = wp[k + 1].second - wp[k].second;
-    const double target = std::atan2(dy, dx);
-    for (double d = mrpt::math::wrapToPi(target - heading); std::abs(d) > 1e-9;) {
-      const double step = std::clamp(d, -0.1, 0.1);
-      heading += step, d -= step;
-      out.emplace_back(wp[k].first, wp[k].second, heading);
-    }
-    heading = target;
-    const int steps = static_cast<int>(std::round(std::hypot(dx, dy) / 0.1));
-    for (int i = 0; i < steps; ++i)
-      out.emplace_back(wp[k].first + dx * i / steps, wp[k].second + dy * i / steps, heading);
-  }
-  return out;
-}
-
-/// Odometry with a systematic error: 3 % too long, 0.1 deg of yaw per step.
-std::vector<CPose2D> drifting_odometry(const std::vector<CPose2D>& truth) {
-  std::vector<CPose2D> odo{truth[0]};
-  for (std::size_t i = 1; i < truth.size(); ++i) {
-    const CPose2D d = truth[i] - truth[i - 1];
-    odo.push_back(odo.back() + CPose2D(d.x() * 1.03, d.y() * 1.03, d.phi() + 0.00175));
-  }
-  return odo;
-}
-
-Scans scans_of(const std::vector<Segment>& world, const std::vector<CPose2D>& truth) {
-  Scans s;
-  for (const auto& p : truth) s.push_back(cast(world, p));
-  return s;
-}
-
-/// Ring corridor (3 m wide) around a 6 x 6 m block, with a few pillars so
-/// that no stretch is a featureless corridor.
-std::vector<Segment> ring_world() {
-  std::vector<Segment> w;
-  add_box(w, 0, 0, 12, 12);
-  add_box(w, 3, 3, 9, 9);
-  add_box(w, 4.0, 0, 4.4, 0.5), add_box(w, 11.5, 5.0, 12, 5.6), add_box(w, 7.0, 11.6, 7.8, 12);
-  add_box(w, 0, 8.0, 0.3, 8.3), add_box(w, 9, 6.0, 9.4, 6.5), add_box(w, 2.6, 4.5, 3, 5.2);
-  add_box(w, 6.5, 2.7, 7, 3), add_box(w, 8.0, 0, 8.2, 0.8);
-  return w;
-}
-
-std::vector<CPose2D> ring_path() {
-  return drive({{1.5, 1.5}, {10.5, 1.5}, {10.5, 10.5}, {1.5, 10.5}, {1.5, 1.5}, {7.5, 1.5}});
-}
+using namespace slam::pose_graph::test;  // the synthetic ring world (test_world.hpp)
 
 double distance(const CPose2D& a, const CPose2D& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
