@@ -14,6 +14,7 @@ packages=(
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
   libclass-loader-dev libament-index-cpp-dev
   libsqlite3-dev libfastcdr-dev
+  python3-numpy
 )
 # Optional extras: the MRPT baseline for benchmarks (--with-baseline), clang
 # for the fuzz targets (--with-fuzz), and Foxglove's MCAP reader for
@@ -27,16 +28,22 @@ for arg in "$@"; do
     *) echo "setup.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
-[ "$with_mcap" = 1 ] && ! python3 -m pip --version >/dev/null 2>&1 && packages+=(python3-pip)
+! python3 -m pip --version >/dev/null 2>&1 && packages+=(python3-pip)
 
-# Not fatal: without it only tools/mcap2db3 and its test (which then skips) are missing.
-install_mcap() {
-  [ "$with_mcap" = 1 ] || return 0
-  python3 -c 'import mcap' 2>/dev/null && return 0
-  echo "setup.sh: installing the Python package mcap (PyPI)"
-  python3 -m pip install --quiet "mcap==1.6.0" 2>/dev/null ||
-    python3 -m pip install --quiet --break-system-packages "mcap==1.6.0" ||
-    echo "setup.sh: warning: could not install the Python package mcap; tools/mcap2db3 will not run" >&2
+# The python3 on PATH may not be Debian's (pyenv, a venv): it gets the modules from PyPI
+# when it cannot import them. numpy: the simulator's test and bench_slam's map check.
+# mcap (not fatal: without it only tools/mcap2db3 and its test, which then skips, are missing).
+pip_install() {  # module, pinned requirement, what fails without it
+  python3 -c "import $1" 2>/dev/null && return 0
+  echo "setup.sh: installing the Python package $2 (PyPI) for $(command -v python3)"
+  python3 -m pip install --quiet "$2" 2>/dev/null ||
+    python3 -m pip install --quiet --break-system-packages "$2" ||
+    echo "setup.sh: warning: could not install the Python package $2; $3" >&2
+}
+install_python_modules() {
+  pip_install numpy "numpy==1.24.2" "the simulator test and tools/bench_slam will fail"
+  [ "$with_mcap" = 1 ] && pip_install mcap "mcap==1.6.0" "tools/mcap2db3 will not run"
+  return 0
 }
 
 missing=()
@@ -45,7 +52,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup.sh: all ${#packages[@]} packages already installed"
-  install_mcap
+  install_python_modules
   exit 0
 fi
 SUDO=""
@@ -54,4 +61,4 @@ echo "setup.sh: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-install_mcap
+install_python_modules
