@@ -1,6 +1,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(SQLite3 REQUIRED)
 find_package(fastcdr REQUIRED)
+find_package(nlohmann_json REQUIRED)
 # ROS 1 bag storage from Debian, without find_package(rosbag_storage) (it pulls
 # in ament's CMake and Python): its headers, and those of the libraries its
 # headers include (Debian nests them one folder deeper), and its libraries.
@@ -12,6 +13,7 @@ add_library(slam_io
   src/error.cpp
   src/address_space_cap.cpp
   src/atomic_file.cpp
+  src/json_file.cpp
   src/output_folder.cpp
   src/npy.cpp
   src/npz.cpp
@@ -35,7 +37,7 @@ add_library(slam_io
 add_library(slam::io ALIAS slam_io)
 target_include_directories(slam_io PUBLIC include)
 target_link_libraries(slam_io
-  PUBLIC mrpt::obs mrpt::poses
+  PUBLIC mrpt::obs mrpt::poses nlohmann_json::nlohmann_json
   PRIVATE mrpt::maps PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc
           SQLite::SQLite3 fastcdr ${ROS1_LIBRARIES})
 target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS})
@@ -48,7 +50,7 @@ slam_test(io_map_image_test SOURCES src/map_image_test.cpp LIBS slam::io)
 slam_test(io_carmen_test SOURCES src/carmen_test.cpp src/carmen_writer_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
 slam_test(io_occupancy_grid_test SOURCES src/occupancy_grid_test.cpp src/format_detect_test.cpp LIBS slam::io mrpt::maps ZLIB::ZLIB)
-slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp LIBS slam::io ZLIB::ZLIB)
+slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp src/json_file_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_log_checks_test SOURCES src/log_checks_test.cpp LIBS slam::io)
 slam_test(io_images_test SOURCES src/images_test.cpp LIBS slam::io)
 slam_test(io_rosbag_test SOURCES src/rosbag_test.cpp src/ros_messages_test.cpp LIBS slam::io)

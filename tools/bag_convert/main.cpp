@@ -6,6 +6,8 @@
 //    /scan, /odom + /tf (wheel odometry from the encoders alone), /imu and
 //    /tf_static (base_link -> laser, base_link -> imu_link), so a bag made
 //    from simulated data carries the same things a robot's recording does.
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +15,7 @@
 #include <map>
 #include <string>
 
+#include "slam/config/command_line.hpp"
 #include "slam/io/bag_file.hpp"
 #include "slam/io/ece276a.hpp"
 #include "slam/io/error.hpp"
@@ -21,33 +24,6 @@
 namespace {
 
 namespace ros = slam::io::ros;
-
-const char* const kUsage =
-    "usage: bag_convert --in BAG --out OUT [--format ros2|ros1]\n"
-    "       bag_convert --ece276a DIR [--dataset N] --out OUT [--format ros2|ros1] [options]\n"
-    "  --in BAG            a ROS 1 .bag or a ROS 2 sqlite3 bag (folder, metadata.yaml or .db3)\n"
-    "  --out OUT           ROS 2: a new bag folder (OUT/metadata.yaml, OUT/<name>_0.db3);\n"
-    "                      ROS 1: a new .bag file\n"
-    "  --format F          ros2 (default) or ros1\n"
-    "  --ece276a DIR       ECE276A folder (Encoders<N>.npz, Hokuyo<N>.npz, Imu<N>.npz)\n"
-    "  --dataset N         the <N> in the ECE276A file names (default 20)\n"
-    "  --lidar-x/-y/-z M   lidar mount, written to /tf_static (default 0.29833 0 0.51435,\n"
-    "                      the course robot's)\n"
-    "  --max-seconds S     ECE276A: only the first S seconds (default: all)\n"
-    "  --odom-every K      ECE276A: one /odom and /tf message per K encoder samples (default 1)\n"
-    "  --imu-every K       ECE276A: one /imu message per K IMU samples (default 1)\n";
-
-[[noreturn]] void usage_error(const std::string& what) {
-  std::fprintf(stderr, "bag_convert: %s\n%s", what.c_str(), kUsage);
-  std::exit(2);
-}
-
-double number(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) usage_error(flag + " needs a number, got '" + text + "'");
-  return v;
-}
 
 ros::Header header(double t, const std::string& frame) {
   ros::Header h;
@@ -89,19 +65,8 @@ struct EceOptions {
   int odom_every = 1, imu_every = 1;
 };
 
-int from_ece276a(const EceOptions& o, const std::string& out, slam::io::BagFormat format) {
-  slam::io::SensorLog log = slam::io::load_ece276a(o.io);
-  for (const auto& w : log.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  if (log.scans.empty() || log.encoders.empty()) slam::io::fail(o.io.folder, "needs lidar scans and encoder samples");
-  double t0 = std::min(log.encoders.front().t, slam::io::to_seconds(log.scans.front()->timestamp));
-  const double end = o.max_seconds > 0 ? t0 + o.max_seconds : 1e300;
-  // Wheel odometry alone (the bag's /imu carries the gyro), as a robot's base driver publishes it.
-  slam::odometry::OdometryOptions wheels;
-  wheels.use_imu = false;
-  const auto steps = slam::odometry::motion_steps(log, wheels);
-  const auto poses = slam::odometry::dead_reckoning(steps);
-  auto writer = slam::io::BagWriter::create(out, format);
-
+/// /tf_static: base_link -> laser (the scans' mount) and base_link -> imu_link (at the body origin).
+ros::TFMessage static_transforms(const slam::io::SensorLog& log, double t0) {
   ros::TFMessage statics;
   const auto& mount = log.scans.front()->sensorPose;
   ros::TransformStamped laser;
@@ -114,7 +79,69 @@ int from_ece276a(const EceOptions& o, const std::string& out, slam::io::BagForma
   imu_link.translation = {};
   imu_link.rotation = {};
   statics.transforms = {laser, imu_link};
-  writer->write("/tf_static", ns(t0), statics);
+  return statics;
+}
+
+/// /odom and the matching odom -> base_link on /tf.
+void write_odometry(slam::io::BagWriter& writer, double t, const slam::odometry::TimedPose& pose,
+                    const slam::odometry::MotionStep& step) {
+  const auto& p = pose.pose;
+  ros::Odometry od;
+  od.header = header(t, "odom");
+  od.child_frame_id = "base_link";
+  od.pose.position = {p.x(), p.y(), 0};
+  od.pose.orientation = ros::quaternion_from_yaw(p.phi());
+  od.twist.linear.x = step.v;
+  od.twist.angular.z = step.w;
+  writer.write("/odom", ns(t), od);
+  ros::TFMessage tf;
+  ros::TransformStamped tr;
+  tr.header = od.header;
+  tr.child_frame_id = "base_link";
+  tr.translation = od.pose.position;
+  tr.rotation = od.pose.orientation;
+  tf.transforms.push_back(tr);
+  writer.write("/tf", ns(t), tf);
+}
+
+void write_imu(slam::io::BagWriter& writer, double t, const mrpt::obs::CObservationIMU& m) {
+  ros::Imu imu;
+  imu.header = header(t, "imu_link");
+  imu.orientation_covariance[0] = -1;  // no orientation estimate (REP 145)
+  imu.angular_velocity = {m.get(mrpt::obs::IMU_WX), m.get(mrpt::obs::IMU_WY), m.get(mrpt::obs::IMU_WZ)};
+  imu.linear_acceleration = {m.get(mrpt::obs::IMU_X_ACC), m.get(mrpt::obs::IMU_Y_ACC), m.get(mrpt::obs::IMU_Z_ACC)};
+  writer.write("/imu", ns(t), imu);
+}
+
+void write_scan(slam::io::BagWriter& writer, double t, const mrpt::obs::CObservation2DRangeScan& s) {
+  const std::size_t beams = s.getScanSize();
+  ros::LaserScan scan;
+  scan.header = header(t, "laser");
+  const double inc = beams > 1 ? s.aperture / static_cast<double>(beams - 1) : 0.0;
+  scan.angle_min = static_cast<float>(s.rightToLeft ? -s.aperture / 2 : s.aperture / 2);
+  scan.angle_max = static_cast<float>(s.rightToLeft ? s.aperture / 2 : -s.aperture / 2);
+  scan.angle_increment = static_cast<float>(s.rightToLeft ? inc : -inc);
+  scan.range_min = 0;
+  scan.range_max = s.maxRange;
+  scan.ranges.resize(beams);
+  for (std::size_t k = 0; k < beams; ++k)
+    scan.ranges[k] = s.getScanRangeValidity(k) ? s.getScanRange(k) : INFINITY;  // REP 117: no return
+  writer.write("/scan", ns(t), scan);
+}
+
+int from_ece276a(const EceOptions& o, const std::string& out, slam::io::BagFormat format) {
+  slam::io::SensorLog log = slam::io::load_ece276a(o.io);
+  for (const auto& w : log.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (log.scans.empty() || log.encoders.empty()) slam::io::fail(o.io.folder, "needs lidar scans and encoder samples");
+  double t0 = std::min(log.encoders.front().t, slam::io::to_seconds(log.scans.front()->timestamp));
+  const double end = o.max_seconds > 0 ? t0 + o.max_seconds : 1e300;
+  // Wheel odometry alone (the bag's /imu carries the gyro), as a robot's base driver publishes it.
+  slam::odometry::OdometryOptions wheels;
+  wheels.use_imu = false;
+  const auto steps = slam::odometry::motion_steps(log, wheels);
+  const auto poses = slam::odometry::dead_reckoning(steps);
+  auto writer = slam::io::BagWriter::create(out, format);
+  writer->write("/tf_static", ns(t0), static_transforms(log, t0));
 
   // Merge the streams in time order, as a recorder receives them.
   struct Item {
@@ -132,49 +159,9 @@ int from_ece276a(const EceOptions& o, const std::string& out, slam::io::BagForma
   for (const auto& it : items) {
     if (it.t > end) break;
     ++n[it.kind];
-    if (it.kind == 0) {
-      const auto& p = poses[it.i].pose;
-      const auto& s = steps[it.i - 1];
-      ros::Odometry od;
-      od.header = header(it.t, "odom");
-      od.child_frame_id = "base_link";
-      od.pose.position = {p.x(), p.y(), 0};
-      od.pose.orientation = ros::quaternion_from_yaw(p.phi());
-      od.twist.linear.x = s.v;
-      od.twist.angular.z = s.w;
-      writer->write("/odom", ns(it.t), od);
-      ros::TFMessage tf;
-      ros::TransformStamped t;
-      t.header = od.header;
-      t.child_frame_id = "base_link";
-      t.translation = od.pose.position;
-      t.rotation = od.pose.orientation;
-      tf.transforms.push_back(t);
-      writer->write("/tf", ns(it.t), tf);
-    } else if (it.kind == 1) {
-      const auto& m = *log.imu[it.i];
-      ros::Imu imu;
-      imu.header = header(it.t, "imu_link");
-      imu.orientation_covariance[0] = -1;  // no orientation estimate (REP 145)
-      imu.angular_velocity = {m.get(mrpt::obs::IMU_WX), m.get(mrpt::obs::IMU_WY), m.get(mrpt::obs::IMU_WZ)};
-      imu.linear_acceleration = {m.get(mrpt::obs::IMU_X_ACC), m.get(mrpt::obs::IMU_Y_ACC), m.get(mrpt::obs::IMU_Z_ACC)};
-      writer->write("/imu", ns(it.t), imu);
-    } else {
-      const auto& s = *log.scans[it.i];
-      const std::size_t beams = s.getScanSize();
-      ros::LaserScan scan;
-      scan.header = header(it.t, "laser");
-      const double inc = beams > 1 ? s.aperture / static_cast<double>(beams - 1) : 0.0;
-      scan.angle_min = static_cast<float>(s.rightToLeft ? -s.aperture / 2 : s.aperture / 2);
-      scan.angle_max = static_cast<float>(s.rightToLeft ? s.aperture / 2 : -s.aperture / 2);
-      scan.angle_increment = static_cast<float>(s.rightToLeft ? inc : -inc);
-      scan.range_min = 0;
-      scan.range_max = s.maxRange;
-      scan.ranges.resize(beams);
-      for (std::size_t k = 0; k < beams; ++k)
-        scan.ranges[k] = s.getScanRangeValidity(k) ? s.getScanRange(k) : INFINITY;  // REP 117: no return
-      writer->write("/scan", ns(it.t), scan);
-    }
+    if (it.kind == 0) write_odometry(*writer, it.t, poses[it.i], steps[it.i - 1]);
+    else if (it.kind == 1) write_imu(*writer, it.t, *log.imu[it.i]);
+    else write_scan(*writer, it.t, *log.scans[it.i]);
   }
   writer->close();
   std::printf("bag_convert: %s -> %s (%s): /scan %zu, /odom and /tf %zu, /imu %zu, /tf_static 1\n",
@@ -188,32 +175,34 @@ int from_ece276a(const EceOptions& o, const std::string& out, slam::io::BagForma
 int main(int argc, char** argv) {
   std::string in, out, format = "ros2";
   EceOptions ece;
-  ece.io.lidar_x = 0.29833;
+  ece.io.lidar_x = 0.29833;  // the course robot's mount
   ece.io.lidar_z = 0.51435;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= argc) usage_error("missing value after " + a);
-    const char* v = argv[++i];
-    if (a == "--in") in = v;
-    else if (a == "--out") out = v;
-    else if (a == "--format") format = v;
-    else if (a == "--ece276a") ece.io.folder = v;
-    else if (a == "--dataset") ece.io.dataset = static_cast<int>(number(a, v));
-    else if (a == "--lidar-x") ece.io.lidar_x = number(a, v);
-    else if (a == "--lidar-y") ece.io.lidar_y = number(a, v);
-    else if (a == "--lidar-z") ece.io.lidar_z = number(a, v);
-    else if (a == "--max-seconds") ece.max_seconds = number(a, v);
-    else if (a == "--odom-every") ece.odom_every = static_cast<int>(number(a, v));
-    else if (a == "--imu-every") ece.imu_every = static_cast<int>(number(a, v));
-    else usage_error("unknown option " + a);
-  }
-  if (in.empty() == ece.io.folder.empty() || out.empty()) usage_error("one of --in and --ece276a, and --out, are required");
-  if (format != "ros1" && format != "ros2") usage_error("--format must be ros1 or ros2");
-  if (ece.odom_every < 1 || ece.imu_every < 1) usage_error("--odom-every and --imu-every must be >= 1");
+  CLI::App cli{"bag_convert: writes a ROS 2 (rosbag2 sqlite3) or ROS 1 bag from another bag (the topics slam_app "
+               "reads: LaserScan, Odometry, TFMessage, Imu) or from an ECE276A-format folder (/scan, /odom + /tf, "
+               "/imu, /tf_static).",
+               "bag_convert"};
+  const auto& number = slam::config::number();
+  auto* bag = cli.add_option("--in", in, "A ROS 1 .bag or a ROS 2 sqlite3 bag (folder, metadata.yaml or .db3)");
+  auto* folder = cli.add_option("--ece276a", ece.io.folder, "ECE276A folder (Encoders<N>.npz, Hokuyo<N>.npz, Imu<N>.npz)");
+  bag->excludes(folder);
+  cli.add_option("--out", out, "ROS 2: a new bag folder (OUT/metadata.yaml, OUT/<name>_0.db3); ROS 1: a new .bag file")
+      ->required();
+  cli.add_option("--format", format, "Bag format to write")->check(CLI::IsMember({"ros2", "ros1"}))->capture_default_str();
+  cli.add_option("--dataset", ece.io.dataset, "The <N> in the ECE276A file names")
+      ->check(slam::config::whole_number(0))
+      ->capture_default_str();
+  cli.add_option("--lidar-x", ece.io.lidar_x, "Lidar mount, written to /tf_static, m")->check(number)->capture_default_str();
+  cli.add_option("--lidar-y", ece.io.lidar_y, "... left, m")->check(number)->capture_default_str();
+  cli.add_option("--lidar-z", ece.io.lidar_z, "... up, m")->check(number)->capture_default_str();
+  cli.add_option("--max-seconds", ece.max_seconds, "ECE276A: only the first S seconds (0: all)")->check(number);
+  cli.add_option("--odom-every", ece.odom_every, "ECE276A: one /odom and /tf message per K encoder samples")
+      ->check(slam::config::whole_number(1))
+      ->capture_default_str();
+  cli.add_option("--imu-every", ece.imu_every, "ECE276A: one /imu message per K IMU samples")
+      ->check(slam::config::whole_number(1))
+      ->capture_default_str();
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
+  if (in.empty() == ece.io.folder.empty()) return slam::config::command_line_error(cli, "one of --in and --ece276a is required");
   const auto f = format == "ros1" ? slam::io::BagFormat::ros1 : slam::io::BagFormat::ros2;
   try {
     return in.empty() ? from_ece276a(ece, out, f) : from_bag(in, out, f);

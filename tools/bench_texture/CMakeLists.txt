@@ -7,7 +7,7 @@ slam_warnings(texture_score)
 
 add_executable(texture_error src/texture_error.cpp)
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(texture_error PRIVATE texture_score slam::eval opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+target_link_libraries(texture_error PRIVATE texture_score slam::eval slam::config opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 slam_warnings(texture_error)
 
 slam_test(texture_error_test SOURCES src/texture_error_test.cpp

@@ -5,7 +5,7 @@ target_link_libraries(carmen_drift_lib PUBLIC mrpt::poses)
 slam_warnings(carmen_drift_lib)
 
 add_executable(carmen_drift main.cpp)
-target_link_libraries(carmen_drift PRIVATE carmen_drift_lib slam::io)
+target_link_libraries(carmen_drift PRIVATE carmen_drift_lib slam::io slam::config)
 slam_warnings(carmen_drift)
 
 slam_test(carmen_drift_test SOURCES drift_test.cpp LIBS carmen_drift_lib slam::io)

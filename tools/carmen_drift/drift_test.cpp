@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "slam/io/carmen.hpp"
+#include "slam/io/json_file.hpp"
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
@@ -135,9 +138,11 @@ TEST(CarmenDriftTool, WritesTheDriftedLogAndTheReference) {
   EXPECT_FALSE(back.scans[0]->getScanRangeValidity(2)) << "12 m is beyond the log's 10 m maximum";
   EXPECT_GT(expected.back().distanceTo(ref2d.back()), 0.05) << "the default model drifts";
   std::ifstream j(dir + "/s.json");
-  const std::string js((std::istreambuf_iterator<char>(j)), {});
-  EXPECT_NE(js.find("\"scans\": 30"), std::string::npos) << js;
-  EXPECT_NE(js.find("\"stamps\": \"synthesized\""), std::string::npos) << js;
+  const auto js = io::Json::parse(j);
+  EXPECT_EQ(js["scans"], 30) << js;
+  EXPECT_TRUE(js["scans"].is_number_integer()) << js;
+  EXPECT_EQ(js["stamps"], "synthesized") << js;
+  EXPECT_EQ(js["seed"], 3) << js;
 }
 
 TEST(CarmenDriftTool, BadInputsFailClearly) {
@@ -149,7 +154,13 @@ TEST(CarmenDriftTool, BadInputsFailClearly) {
   EXPECT_EQ(test::run(exe() + " --in x --out y 2>&1", &out), 2);
   EXPECT_NE(out.find("--reference"), std::string::npos) << out;
   EXPECT_EQ(test::run(exe() + " --in x --out y --reference z --scale abc 2>&1", &out), 2);
-  EXPECT_NE(out.find("'abc' is not a number"), std::string::npos) << out;
+  EXPECT_NE(out.find("--scale: 'abc' is not a number"), std::string::npos) << out;
+  EXPECT_EQ(test::run(exe() + " --in x --out y --reference z --restamp sometimes 2>&1", &out), 2);
+  EXPECT_NE(out.find("--restamp"), std::string::npos) << out;
+  EXPECT_EQ(test::run(exe() + " --in x --out y --reference z --scale 0.7 2>&1", &out), 2);
+  EXPECT_NE(out.find("--scale must be in (-0.5, 0.5)"), std::string::npos) << out;
+  EXPECT_EQ(test::run(exe() + " --help", &out), 0);
+  EXPECT_NE(out.find("--heading-bias-deg"), std::string::npos) << out;
 }
 
 TEST(CarmenDriftTool, RadishLogDriftsByMetres) {
@@ -161,9 +172,7 @@ TEST(CarmenDriftTool, RadishLogDriftsByMetres) {
   ASSERT_EQ(test::run(exe() + " --in " + log + " --out " + dir + "/aces.clf.gz --reference " + dir + "/aces.tum --json " +
                           dir + "/s.json 2>&1", &out), 0) << out;
   std::ifstream j(dir + "/s.json");
-  const std::string js((std::istreambuf_iterator<char>(j)), {});
-  EXPECT_NE(js.find("\"scans\": 440"), std::string::npos) << js;
-  const auto p = js.find("dead_reckoning_max_error_m\": ");
-  ASSERT_NE(p, std::string::npos);
-  EXPECT_GT(std::stod(js.substr(p + 29)), 5.0) << "over 323 m the default model should be metres off: " << js;
+  const auto js = io::Json::parse(j);
+  EXPECT_EQ(js["scans"], 440) << js;
+  EXPECT_GT(js["dead_reckoning_max_error_m"].get<double>(), 5.0) << "over 323 m the default model should be metres off: " << js;
 }

@@ -1,5 +1,5 @@
 add_executable(log2rawlog main.cpp)
-target_link_libraries(log2rawlog PRIVATE slam::io slam::odometry)
+target_link_libraries(log2rawlog PRIVATE slam::io slam::odometry slam::config)
 slam_warnings(log2rawlog)
 
 slam_test(log2rawlog_test SOURCES log2rawlog_test.cpp LIBS slam::io)

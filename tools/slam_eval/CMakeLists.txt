@@ -6,11 +6,11 @@ target_link_libraries(slam_eval_lib PUBLIC slam::io mrpt::poses)
 slam_warnings(slam_eval_lib)
 
 add_executable(slam_eval src/main.cpp)
-target_link_libraries(slam_eval PRIVATE slam_eval_lib)
+target_link_libraries(slam_eval PRIVATE slam_eval_lib slam::config)
 slam_warnings(slam_eval)
 
 add_executable(slam_relations src/relations_main.cpp)
-target_link_libraries(slam_relations PRIVATE slam_eval_lib)
+target_link_libraries(slam_relations PRIVATE slam_eval_lib slam::config)
 slam_warnings(slam_relations)
 
 slam_test(slam_eval_test
@@ -24,5 +24,5 @@ if(TARGET slam_eval_test)
 endif()
 
 add_executable(slam_consistency src/consistency_main.cpp)
-target_link_libraries(slam_consistency PRIVATE slam::io slam::pose_graph)
+target_link_libraries(slam_consistency PRIVATE slam::io slam::pose_graph slam::config)
 slam_warnings(slam_consistency)

@@ -13,7 +13,7 @@ target_link_libraries(slam_sim_lib PUBLIC slam::io slam::odometry slam::kinect s
 slam_warnings(slam_sim_lib)
 
 add_executable(slam_sim src/main.cpp)
-target_link_libraries(slam_sim PRIVATE slam_sim_lib)
+target_link_libraries(slam_sim PRIVATE slam_sim_lib slam::config)
 slam_warnings(slam_sim)
 
 slam_test(slam_sim_test

@@ -26,6 +26,8 @@
 // "frame": [x, y, yaw], "alignment": [x, y, yaw], "ate_m": {aligned_mean, aligned_max,
 // unaligned_mean}}; SCORE = {cells, cells_compared, mae_rgb, mae, best_shift_m,
 // best_shift_cells, mae_at_best_shift[, coverage]}. Exit 1 on bad input, 2 on a bad command line.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
@@ -38,15 +40,12 @@
 #include <string>
 #include <vector>
 
+#include "slam/config/command_line.hpp"
 #include "slam/eval/trajectory_eval.hpp"
+#include "slam/io/json_file.hpp"
 #include "texture_score.hpp"
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: texture_error TEXTURE.yaml TRUTH.yaml [--max-shift M] [--region X0 Y0 X1 Y1]\n"
-    "                     [--frame X Y YAW | --estimate EST.tum --ground-truth GT.tum] [--error-image PNG]\n"
-    "                     [--floor OCC.yaml]\n";
 
 void write_error_image(const std::string& path, const cv::Mat& err) {
   cv::Mat u8(err.rows, err.cols, CV_8U), out;
@@ -62,7 +61,7 @@ void write_error_image(const std::string& path, const cv::Mat& err) {
   if (!cv::imwrite(path, out)) throw std::runtime_error(path + ": cannot write");
 }
 
-using Json = nlohmann::ordered_json;  // the project's one JSON writer; NaN is written as null
+using slam::io::Json;
 
 Json to_json(const slam::bench::Score& s, double resolution) {
   Json o = {{"cells", s.cells},
@@ -79,6 +78,46 @@ Json to_json(const slam::bench::Score& s, double resolution) {
 
 Json pose_json(const mrpt::poses::CPose2D& p) { return {p.x(), p.y(), p.phi()}; }
 
+/// The scores of the texture at `texture_path` against the truth, placed by
+/// `frame`, or (with an estimate) by the run's frame and by the ATE alignment.
+Json score(const std::string& texture_path, const std::string& truth_map_path, const std::string& floor_path,
+           const std::string& estimate_path, const std::string& truth_path, mrpt::poses::CPose2D frame,
+           slam::bench::ScoreOptions options, cv::Mat& err) {
+  const auto tex = slam::bench::read_map_image(texture_path);
+  const auto truth = slam::bench::read_map_image(truth_map_path);
+  slam::bench::MapImage floor;
+  if (!floor_path.empty()) {
+    floor = slam::bench::read_map_image(floor_path);
+    options.floor = &floor;
+  }
+  Json out;
+  if (estimate_path.empty()) {
+    out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options, &err), tex.resolution);
+    out["frame"] = pose_json(frame);
+    return out;
+  }
+  const auto est = slam::eval::sort_by_stamp(slam::eval::read_planar_tum(estimate_path));
+  const auto gt = slam::eval::sort_by_stamp(slam::eval::read_planar_tum(truth_path));
+  const auto ate = slam::eval::evaluate_ate(est, gt, 1e-3);
+  if (ate.associated == 0) throw std::runtime_error(estimate_path + ": no pose matches a ground-truth stamp");
+  // The run's own frame: the estimate's first associated pose sits on the true pose at that stamp.
+  const auto a = slam::eval::associate(est, gt, 1e-3);
+  const auto& e0 = a.estimate.front().pose;
+  const double c = std::cos(e0.phi()), sn = std::sin(e0.phi());
+  const mrpt::poses::CPose2D e0_inverse(-c * e0.x() - sn * e0.y(), sn * e0.x() - c * e0.y(), -e0.phi());
+  frame = a.ground_truth.front().pose + e0_inverse;
+  out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options), tex.resolution);
+  out["aligned"] = to_json(slam::bench::score_texture(tex, truth, ate.alignment, options, &err), tex.resolution);
+  out["frame"] = pose_json(frame);
+  out["alignment"] = pose_json(ate.alignment);
+  out["ate_m"] = {{"aligned_mean", ate.aligned.mean},
+                  {"aligned_rmse", ate.aligned.rmse},
+                  {"aligned_max", ate.aligned.max},
+                  {"unaligned_mean", ate.unaligned.mean},
+                  {"aligned_rot_deg_mean", ate.aligned_rot_deg.mean}};
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,82 +125,39 @@ int main(int argc, char** argv) {
   slam::bench::ScoreOptions options;
   mrpt::poses::CPose2D frame;
   std::string estimate_path, truth_path, error_image_path, floor_path;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> double {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return std::stod(argv[++i]);
-      };
-      auto next_str = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--max-shift") {
-        options.max_shift = next();
-      } else if (a == "--region") {
-        options.region = true;
-        options.x0 = next(), options.y0 = next(), options.x1 = next(), options.y1 = next();
-      } else if (a == "--frame") {
-        const double x = next(), y = next(), yaw = next();
-        frame = mrpt::poses::CPose2D(x, y, yaw);
-      } else if (a == "--estimate") {
-        estimate_path = next_str();
-      } else if (a == "--floor") {
-        floor_path = next_str();
-      } else if (a == "--error-image") {
-        error_image_path = next_str();
-      } else if (a == "--ground-truth") {
-        truth_path = next_str();
-      } else if (!a.empty() && a[0] == '-') {
-        throw std::invalid_argument("unknown option " + a);
-      } else {
-        pos.push_back(a);
-      }
-    }
-    if (pos.size() != 2) throw std::invalid_argument("expected TEXTURE.yaml and TRUTH.yaml");
-    if (estimate_path.empty() != truth_path.empty())
-      throw std::invalid_argument("--estimate and --ground-truth go together");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "texture_error: %s\n%s", e.what(), kUsage);
-    return 2;
+  std::vector<double> region, frame_xyyaw;
+  CLI::App cli{"texture_error: colour error of a texture map against the simulator's true floor colour; prints one "
+               "JSON object (see the source's head comment).",
+               "texture_error"};
+  const auto& number = slam::config::number();
+  cli.add_option("textures", pos, "TEXTURE.yaml TRUTH.yaml")->required()->expected(2);
+  cli.add_option("--max-shift", options.max_shift, "Also find the best-aligning shift within +-M metres")
+      ->check(number)
+      ->capture_default_str();
+  cli.add_option("--region", region, "X0 Y0 X1 Y1: compare only cells whose centre lies here (truth frame)")
+      ->expected(4)
+      ->check(number);
+  auto* frame_option = cli.add_option("--frame", frame_xyyaw, "X Y YAW: pose of the texture's frame in the truth's frame")
+                           ->expected(3)
+                           ->check(number);
+  auto* estimate = cli.add_option("--estimate", estimate_path, "The trajectory the texture was made with (TUM)");
+  auto* truth = cli.add_option("--ground-truth", truth_path, "The true trajectory (TUM)");
+  estimate->needs(truth)->excludes(frame_option);
+  truth->needs(estimate);
+  cli.add_option("--error-image", error_image_path, "Per-cell error of the last placement scored, as a heat map");
+  cli.add_option("--floor", floor_path, "The true occupancy map: compare only cells on its free floor");
+  cli.footer("Exit 1 on bad input, 2 on a bad command line.");
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
+  if (!region.empty()) {
+    options.region = true;
+    options.x0 = region[0], options.y0 = region[1], options.x1 = region[2], options.y1 = region[3];
   }
+  if (!frame_xyyaw.empty()) frame = mrpt::poses::CPose2D(frame_xyyaw[0], frame_xyyaw[1], frame_xyyaw[2]);
   try {
-    const auto tex = slam::bench::read_map_image(pos[0]);
-    const auto truth = slam::bench::read_map_image(pos[1]);
-    slam::bench::MapImage floor;
-    if (!floor_path.empty()) {
-      floor = slam::bench::read_map_image(floor_path);
-      options.floor = &floor;
-    }
-    Json out;
     cv::Mat err;
-    if (!estimate_path.empty()) {
-      const auto est = slam::eval::sort_by_stamp(slam::eval::read_planar_tum(estimate_path));
-      const auto gt = slam::eval::sort_by_stamp(slam::eval::read_planar_tum(truth_path));
-      const auto ate = slam::eval::evaluate_ate(est, gt, 1e-3);
-      if (ate.associated == 0) throw std::runtime_error(estimate_path + ": no pose matches a ground-truth stamp");
-      // The run's own frame: the estimate's first associated pose sits on the true pose at that stamp.
-      const auto a = slam::eval::associate(est, gt, 1e-3);
-      const auto& e0 = a.estimate.front().pose;
-      const double c = std::cos(e0.phi()), sn = std::sin(e0.phi());
-      const mrpt::poses::CPose2D e0_inverse(-c * e0.x() - sn * e0.y(), sn * e0.x() - c * e0.y(), -e0.phi());
-      frame = a.ground_truth.front().pose + e0_inverse;
-      out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options), tex.resolution);
-      out["aligned"] = to_json(slam::bench::score_texture(tex, truth, ate.alignment, options, &err), tex.resolution);
-      out["frame"] = pose_json(frame);
-      out["alignment"] = pose_json(ate.alignment);
-      out["ate_m"] = {{"aligned_mean", ate.aligned.mean},
-                      {"aligned_rmse", ate.aligned.rmse},
-                      {"aligned_max", ate.aligned.max},
-                      {"unaligned_mean", ate.unaligned.mean},
-                      {"aligned_rot_deg_mean", ate.aligned_rot_deg.mean}};
-    } else {
-      out["placed"] = to_json(slam::bench::score_texture(tex, truth, frame, options, &err), tex.resolution);
-      out["frame"] = pose_json(frame);
-    }
+    const Json out = score(pos[0], pos[1], floor_path, estimate_path, truth_path, frame, options, err);
     if (!error_image_path.empty()) write_error_image(error_image_path, err);
-    std::printf("%s\n", out.dump().c_str());
+    std::fputs(slam::io::json_text(out).c_str(), stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "texture_error: %s\n", e.what());
     return 1;

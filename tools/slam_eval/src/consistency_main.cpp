@@ -2,26 +2,21 @@
 // (pose_graph::score_consistency, the score slam_app's [check] uses), for any
 // trajectory of a CARMEN log: a reference, dead reckoning, another tool's.
 //
-// Usage:
-//   slam_consistency --log LOG.clf[.gz] --estimate TRAJ.tum [--lidar-x M] [--fov-deg 180]
-//                    [--local-travel-m 20] [--min-travel-m 0.15] [--min-turn-rad 0.1]
-//                    [--resolution-m 0.1] [--max-range-m 10] [--json OUT]
-// The trajectory holds one pose per scan, in scan order (slam_app's trajectory.tum).
-// Exit status: 0 success; 1 bad input (message names the file); 2 bad command line.
-#include <fstream>
+// `slam_consistency --help` lists the options.
+#include <CLI/CLI.hpp>
+
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "slam/config/command_line.hpp"
 #include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
+#include "slam/io/json_file.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/pose_graph/consistency.hpp"
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: slam_consistency --log LOG.clf[.gz] --estimate TRAJ.tum [--lidar-x M] [--fov-deg 180]\n"
-    "                        [--local-travel-m 20] [--min-travel-m 0.15] [--min-turn-rad 0.1]\n                        [--resolution-m 0.1] [--max-range-m 10] [--json OUT]\n";
 
 int run(int argc, char** argv) {
   std::string log_path, estimate, json;
@@ -29,37 +24,22 @@ int run(int argc, char** argv) {
   slam::pose_graph::ConsistencyOptions o;
   // slam_app's [check] defaults (pipeline::MapCheckOptions).
   o.resolution = 0.10, o.max_range = 10.0, o.min_travel = 0.15, o.min_turn = 0.10;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::cerr << kUsage << "slam_consistency: " << a << " needs a value\n";
-      return 2;
-    }
-    const std::string v = argv[++i];
-    try {
-      if (a == "--log") log_path = v;
-      else if (a == "--estimate") estimate = v;
-      else if (a == "--json") json = v;
-      else if (a == "--lidar-x") co.laser_x = std::stod(v);
-      else if (a == "--fov-deg") co.fov_deg = std::stod(v);
-      else if (a == "--local-travel-m") o.local_travel = std::stod(v);
-      else if (a == "--min-travel-m") o.min_travel = std::stod(v);
-      else if (a == "--min-turn-rad") o.min_turn = std::stod(v);
-      else if (a == "--resolution-m") o.resolution = std::stod(v);
-      else if (a == "--max-range-m") o.max_range = std::stod(v);
-      else {
-        std::cerr << kUsage << "slam_consistency: unknown option " << a << "\n";
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << kUsage << "slam_consistency: " << a << ": '" << v << "' is not a number\n";
-      return 2;
-    }
-  }
-  if (log_path.empty() || estimate.empty()) {
-    std::cerr << kUsage;
-    return 2;
-  }
+  CLI::App cli{"slam_consistency: how much a trajectory's map contradicts its own scans (slam_app's [check] score).\n"
+               "The trajectory holds one pose per scan, in scan order (slam_app's trajectory.tum).",
+               "slam_consistency"};
+  const auto& number = slam::config::number();
+  cli.add_option("--log", log_path, "CARMEN log (plain or .gz)")->required();
+  cli.add_option("--estimate", estimate, "Trajectory, TUM format, one pose per scan")->required();
+  cli.add_option("--json", json, "Also write the figures as JSON");
+  cli.add_option("--lidar-x", co.laser_x, "Laser position on the robot, forward, m")->check(number)->capture_default_str();
+  cli.add_option("--fov-deg", co.fov_deg, "Field of view of the beams, deg")->check(number)->capture_default_str();
+  cli.add_option("--local-travel-m", o.local_travel, "Local window, m of travel")->check(number)->capture_default_str();
+  cli.add_option("--min-travel-m", o.min_travel, "Scans used: one per this much travel, m")->check(number)->capture_default_str();
+  cli.add_option("--min-turn-rad", o.min_turn, "... or this much turn, rad")->check(number)->capture_default_str();
+  cli.add_option("--resolution-m", o.resolution, "Grid cell, m")->check(number)->capture_default_str();
+  cli.add_option("--max-range-m", o.max_range, "Beams used up to this range, m")->check(number)->capture_default_str();
+  cli.footer("Exit status: 0 success; 1 bad input (the message names the file); 2 bad command line.");
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
   co.path = log_path;
   const auto log = slam::io::load_carmen(co);
   const auto traj = slam::io::read_tum(estimate);
@@ -72,12 +52,13 @@ int run(int argc, char** argv) {
   const auto r = slam::pose_graph::score_consistency(scans, poses, o);
   std::cout << "free share " << r.free_share << ", local " << r.local_free_share << ", excess " << r.excess()
             << ", agreement " << r.agreement << ", beams " << r.beams << ", scans used " << r.scans_used << "\n";
-  if (!json.empty()) {
-    std::ofstream f(json);
-    f << "{\"free_share\":" << r.free_share << ",\"local_free_share\":" << r.local_free_share
-      << ",\"excess\":" << r.excess() << ",\"agreement\":" << r.agreement << ",\"beams\":" << r.beams << "}\n";
-    if (!f) throw slam::io::InputError(json + ": cannot write");
-  }
+  if (!json.empty())
+    slam::io::write_json_file(json, {{"free_share", r.free_share},
+                                     {"local_free_share", r.local_free_share},
+                                     {"excess", r.excess()},
+                                     {"agreement", r.agreement},
+                                     {"beams", r.beams},
+                                     {"scans_used", r.scans_used}});
   return 0;
 }
 

@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 #include <mrpt/poses/CPose3D.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "slam/io/json_file.hpp"
+
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
@@ -28,11 +33,16 @@ TEST(SlamConsistencyCli, ScoresATrajectoryAndNamesBadInputs) {
       << out;
   EXPECT_NE(out.find("free share 0, local 0, excess 0"), std::string::npos) << out;
   EXPECT_NE(out.find("scans used 2"), std::string::npos) << out;
+  std::ifstream json(dir + "/c.json");
+  const auto j = slam::io::Json::parse(json);
+  EXPECT_EQ(j["scans_used"], 2) << j;
+  EXPECT_TRUE(j["beams"].is_number_integer()) << j;
+  EXPECT_EQ(j["free_share"], 0.0) << j;
   two.push_back(two.back());
   slam::io::write_tum(dir + "/three.tum", two);
   EXPECT_EQ(slam::test::run(exe() + " --log " + dir + "/tiny.log --estimate " + dir + "/three.tum", &out), 1);
   EXPECT_NE(out.find("three.tum: 3 poses, but"), std::string::npos) << out;
   EXPECT_EQ(slam::test::run(exe() + " --estimate " + dir + "/two.tum", &out), 2) << out;
   EXPECT_EQ(slam::test::run(exe() + " --log " + dir + "/tiny.log --estimate " + dir + "/two.tum --lidar-x x", &out), 2);
-  EXPECT_NE(out.find("is not a number"), std::string::npos) << out;
+  EXPECT_NE(out.find("--lidar-x: 'x' is not a number"), std::string::npos) << out;
 }

@@ -41,141 +41,136 @@
 // Exit status: 0 success; 1 bad input (message names file and line) or
 // nothing could be evaluated (no relation matched / no pose associated);
 // 2 bad command line.
-#include <cmath>
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
+#include <optional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "slam/config/command_line.hpp"
 #include "slam/eval/trajectory_eval.hpp"
-#include "slam/io/atomic_file.hpp"
 #include "slam/io/error.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: slam_eval --estimate EST.tum (--relations FILE | --ground-truth GT.tum)\n"
-    "                 [--tolerance 0.001] [--frame X,Y,YAW] [--rpe-delta-m 1.0 | --rpe-delta-s SECONDS]\n"
-    "                 [--json OUT.json]\n";
-
-struct UsageError {
-  std::string what;
-};
-
-double parse_number(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
-    throw UsageError{opt + ": '" + v + "' is not a number"};
-  return d;
-}
-
-/// "X,Y,YAW" -> pose.
-mrpt::poses::CPose2D parse_frame(const std::string& opt, const std::string& v) {
+/// "X,Y,YAW" -> pose; empty when the text is not three numbers.
+std::optional<mrpt::poses::CPose2D> parse_frame(const std::string& v) {
   std::vector<double> f;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = v.find(',', start);
-    f.push_back(parse_number(opt, v.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    std::string part = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!slam::config::number()(part).empty()) return std::nullopt;
+    f.push_back(std::stod(part));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (f.size() != 3) throw UsageError{opt + ": '" + v + "' is not X,Y,YAW"};
+  if (f.size() != 3) return std::nullopt;
   return mrpt::poses::CPose2D(f[0], f[1], f[2]);
+}
+
+struct Arguments {
+  std::string estimate, relations, ground_truth, json, frame_text;
+  double tolerance = 1e-3;
+  mrpt::poses::CPose2D frame;
+  slam::eval::RpeOptions rpe;
+};
+
+void add_options(CLI::App& cli, Arguments& a) {
+  cli.add_option("--estimate", a.estimate, "Estimated trajectory, TUM format (only x, y and yaw are used)")->required();
+  cli.add_option("--relations", a.relations, "Kuemmerle et al. 2009 relations file (t1 t2 x y z roll pitch yaw)");
+  cli.add_option("--ground-truth", a.ground_truth, "Dense ground truth, TUM format: ATE (SE(2)-aligned and not) and RPE");
+  cli.add_option("--tolerance", a.tolerance, "Stamp matching tolerance, s")
+      ->check(slam::config::number())
+      ->capture_default_str();
+  cli.add_option("--frame", a.frame_text,
+                 "X,Y,YAW: evaluate the frame mounted there on the estimate's body (e.g. the laser's)");
+  cli.add_option("--rpe-delta-m", a.rpe.delta_m, "RPE pairs (i, j): j the first pose >= this far along")
+      ->check(slam::config::positive_number())
+      ->capture_default_str();
+  cli.add_option("--rpe-delta-s", a.rpe.delta_s, "... or, if given, the first pose >= this much later, s")
+      ->check(slam::config::positive_number());
+  cli.add_option("--json", a.json, "Also write the figures as JSON (atomically)");
+  cli.footer("Exit status: 0 success; 1 bad input (the message names file and line) or nothing could be evaluated;\n"
+             "2 bad command line.");
+}
+
+/// The checks CLI11 cannot express; empty when the arguments are fine.
+std::string check(Arguments& a) {
+  if (!a.frame_text.empty()) {
+    const auto f = parse_frame(a.frame_text);
+    if (!f) return "--frame: '" + a.frame_text + "' is not X,Y,YAW";
+    a.frame = *f;
+  }
+  if (a.tolerance < 0) return "--tolerance must be >= 0";
+  if (a.relations.empty() && a.ground_truth.empty()) return "give --relations and/or --ground-truth";
+  return {};
+}
+
+/// Fills the report's figures; returns what could not be evaluated (empty: all).
+std::string evaluate(const Arguments& a, slam::eval::Report& report) {
+  report.estimate_path = a.estimate;
+  report.tolerance = a.tolerance;
+  report.frame = a.frame;
+  const slam::eval::Trajectory2D est = slam::eval::in_frame(slam::eval::read_planar_tum(a.estimate), a.frame);
+  report.estimate_poses = est.size();
+  if (est.empty()) slam::io::fail(a.estimate, "no poses in the estimate");
+  std::string problem;
+  if (!a.relations.empty()) {
+    report.relation_list = slam::eval::read_relations(a.relations);
+    if (report.relation_list.empty()) slam::io::fail(a.relations, "no relations in the file");
+    report.has_relations = true;
+    report.relations_path = a.relations;
+    report.relations = slam::eval::evaluate_relations(est, report.relation_list, a.tolerance);
+    if (report.relations.evaluated == 0)
+      problem += "no relation of " + a.relations + " matched an estimate stamp within " +
+                 std::to_string(a.tolerance) + " s (wrong file pair, or stamps in other units?)\n";
+  }
+  if (!a.ground_truth.empty()) {
+    const auto gt = slam::eval::read_planar_tum(a.ground_truth);
+    if (gt.empty()) slam::io::fail(a.ground_truth, "no poses in the ground truth");
+    report.has_ground_truth = true;
+    report.ground_truth_path = a.ground_truth;
+    report.ate = slam::eval::evaluate_ate(est, gt, a.tolerance);
+    report.rpe = slam::eval::evaluate_rpe(est, gt, a.tolerance, a.rpe);
+    if (report.ate.associated == 0)
+      problem += "no estimate pose has a ground-truth pose within " + std::to_string(a.tolerance) + " s\n";
+  }
+  return problem;
+}
+
+void print_unmatched(const slam::eval::Report& report) {
+  if (!report.has_relations || report.relations.unmatched == 0) return;
+  std::cout << "  unmatched relations (first up to 5, file line: t1 t2):";
+  for (std::size_t k = 0; k < report.relations.unmatched_index.size() && k < 5; ++k) {
+    const auto& r = report.relation_list[report.relations.unmatched_index[k]];
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " %zu: %.6f %.6f;", r.line, r.t1, r.t2);
+    std::cout << buf;
+  }
+  std::cout << "\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string estimate, relations, ground_truth, json;
-  double tolerance = 1e-3;
-  mrpt::poses::CPose2D frame;
-  slam::eval::RpeOptions rpe;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw UsageError{a == "--estimate" || a == "--relations" || a == "--ground-truth" ||
-                                                  a == "--tolerance" || a == "--rpe-delta-m" ||
-                                                  a == "--rpe-delta-s" || a == "--json" || a == "--frame"
-                                              ? a + ": missing value"
-                                              : "unknown option '" + a + "'"};
-      const std::string v = argv[++i];
-      if (a == "--estimate") estimate = v;
-      else if (a == "--relations") relations = v;
-      else if (a == "--ground-truth") ground_truth = v;
-      else if (a == "--json") json = v;
-      else if (a == "--frame") frame = parse_frame(a, v);
-      else if (a == "--tolerance") {
-        tolerance = parse_number(a, v);
-        if (tolerance < 0) throw UsageError{"--tolerance must be >= 0"};
-      } else if (a == "--rpe-delta-m") {
-        rpe.delta_m = parse_number(a, v);
-        if (rpe.delta_m <= 0) throw UsageError{"--rpe-delta-m must be > 0"};
-      } else if (a == "--rpe-delta-s") {
-        rpe.delta_s = parse_number(a, v);
-        if (rpe.delta_s <= 0) throw UsageError{"--rpe-delta-s must be > 0"};
-      } else {
-        throw UsageError{"unknown option '" + a + "'"};
-      }
-    }
-    if (estimate.empty()) throw UsageError{"--estimate is required"};
-    if (relations.empty() && ground_truth.empty()) throw UsageError{"give --relations and/or --ground-truth"};
-  } catch (const UsageError& e) {
-    std::cerr << "slam_eval: " << e.what << "\n" << kUsage;
-    return 2;
-  }
-
+  Arguments args;
+  CLI::App cli{"slam_eval: accuracy of an estimated 2-D trajectory (Kuemmerle relations, ATE, RPE).", "slam_eval"};
+  add_options(cli, args);
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
+  if (const auto problem = check(args); !problem.empty()) return slam::config::command_line_error(cli, problem);
   try {
     slam::eval::Report report;
-    report.estimate_path = estimate;
-    report.tolerance = tolerance;
-    report.frame = frame;
-    const slam::eval::Trajectory2D est = slam::eval::in_frame(slam::eval::read_planar_tum(estimate), frame);
-    report.estimate_poses = est.size();
-    if (est.empty()) slam::io::fail(estimate, "no poses in the estimate");
-    std::string problem;
-    std::vector<slam::eval::Relation> rel;
-    if (!relations.empty()) {
-      rel = slam::eval::read_relations(relations);
-      if (rel.empty()) slam::io::fail(relations, "no relations in the file");
-      report.has_relations = true;
-      report.relations_path = relations;
-      report.relations = slam::eval::evaluate_relations(est, rel, tolerance);
-      report.relation_list = rel;
-      if (report.relations.evaluated == 0)
-        problem += "no relation of " + relations + " matched an estimate stamp within " +
-                   std::to_string(tolerance) + " s (wrong file pair, or stamps in other units?)\n";
-    }
-    if (!ground_truth.empty()) {
-      const auto gt = slam::eval::read_planar_tum(ground_truth);
-      if (gt.empty()) slam::io::fail(ground_truth, "no poses in the ground truth");
-      report.has_ground_truth = true;
-      report.ground_truth_path = ground_truth;
-      report.ate = slam::eval::evaluate_ate(est, gt, tolerance);
-      report.rpe = slam::eval::evaluate_rpe(est, gt, tolerance, rpe);
-      if (report.ate.associated == 0)
-        problem += "no estimate pose has a ground-truth pose within " + std::to_string(tolerance) + " s\n";
-    }
+    const std::string problem = evaluate(args, report);
     std::cout << slam::eval::format_summary(report);
-    if (report.has_relations && report.relations.unmatched > 0) {
-      std::cout << "  unmatched relations (first up to 5, file line: t1 t2):";
-      for (std::size_t k = 0; k < report.relations.unmatched_index.size() && k < 5; ++k) {
-        const auto& r = rel[report.relations.unmatched_index[k]];
-        char buf[96];
-        std::snprintf(buf, sizeof buf, " %zu: %.6f %.6f;", r.line, r.t1, r.t2);
-        std::cout << buf;
-      }
-      std::cout << "\n";
-    }
-    if (!json.empty()) {
-      slam::io::write_text_file(json, slam::eval::to_json(report));
-      std::cout << "\nwrote " << json << "\n";
+    print_unmatched(report);
+    if (!args.json.empty()) {
+      slam::io::write_json_file(args.json, slam::eval::to_json(report));
+      std::cout << "\nwrote " << args.json << "\n";
     }
     if (!problem.empty()) {
       std::cerr << "slam_eval: " << problem;

@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "slam/io/json_file.hpp"
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
@@ -58,21 +61,18 @@ TEST(SlamEvalCli, RelationsAndGroundTruthToJson) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("2 total, 1 evaluated, 1 unmatched"), std::string::npos) << out;
   EXPECT_NE(out.find(" 3: 1000.000000 1234.000000;"), std::string::npos) << out;
-  const std::string j = read(dir + "/out.json");
+  const auto j = slam::io::Json::parse(read(dir + "/out.json"));
   // A pure shift: relation error 0, unaligned ATE 0.05, aligned 0, RPE 0.
-  EXPECT_NE(j.find("\"translation_m\": {\"n\": 1, \"mean\": "), std::string::npos) << j;
-  EXPECT_NE(j.find("\"unaligned_m\": {\"n\": 80, \"mean\": 0.05"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"delta\": 0.5"), std::string::npos) << j;
-  if (slam::test::run("python3 -c 'import json'") == 0) {
-    std::string py;
-    const int prc = slam::test::run("python3 -c \"import json,sys; d=json.load(open('" + dir +
-                                        "/out.json')); print(d['ate']['aligned_m']['rmse'] < 1e-6, "
-                                        "d['relations']['unmatched'], d['relations']['translation_m']['mean'] < 1e-6, "
-                                        "d['rpe']['pairs'] > 0, d['rpe']['translation_m']['rmse'] < 1e-6)\"",
-                                    &py);
-    EXPECT_EQ(prc, 0) << py;
-    EXPECT_EQ(py, "True 1 True True True\n");
-  }
+  EXPECT_EQ(j["relations"]["translation_m"]["n"], 1) << j;
+  EXPECT_TRUE(j["relations"]["unmatched"].is_number_integer()) << j;
+  EXPECT_EQ(j["relations"]["unmatched"], 1) << j;
+  EXPECT_LT(j["relations"]["translation_m"]["mean"].get<double>(), 1e-6) << j;
+  EXPECT_EQ(j["ate"]["unaligned_m"]["n"], 80) << j;
+  EXPECT_NEAR(j["ate"]["unaligned_m"]["mean"].get<double>(), 0.05, 1e-9) << j;
+  EXPECT_LT(j["ate"]["aligned_m"]["rmse"].get<double>(), 1e-6) << j;
+  EXPECT_EQ(j["rpe"]["delta"], 0.5) << j;
+  EXPECT_GT(j["rpe"]["pairs"].get<int>(), 0) << j;
+  EXPECT_LT(j["rpe"]["translation_m"]["rmse"].get<double>(), 1e-6) << j;
 }
 
 TEST(SlamEvalCli, FrameOnTheBody) {
@@ -87,13 +87,13 @@ TEST(SlamEvalCli, FrameOnTheBody) {
   ASSERT_EQ(slam::test::run(cmd + " --json " + dir + "/body.json", &out), 0) << out;
   ASSERT_EQ(slam::test::run(cmd + " --frame 0.1,0,0 --json " + dir + "/laser.json", &out), 0) << out;
   EXPECT_NE(out.find("evaluated frame: (0.1, 0, 0 rad)"), std::string::npos) << out;
-  EXPECT_NE(read(dir + "/body.json").find("\"translation_m\": {\"n\": 1, \"mean\": 0.2"), std::string::npos)
-      << read(dir + "/body.json");
-  const std::string laser = read(dir + "/laser.json");
-  EXPECT_NE(laser.find("\"frame\": {\"x\": 0.1, \"y\": 0, \"yaw\": 0}"), std::string::npos) << laser;
-  const auto at = laser.find("\"translation_m\": {\"n\": 1, \"mean\": ");
-  ASSERT_NE(at, std::string::npos) << laser;
-  EXPECT_LT(std::stod(laser.substr(at + 37)), 1e-6) << laser;
+  const auto body = slam::io::Json::parse(read(dir + "/body.json"));
+  EXPECT_EQ(body["relations"]["translation_m"]["n"], 1) << body;
+  EXPECT_NEAR(body["relations"]["translation_m"]["mean"].get<double>(), 0.2, 1e-9) << body;
+  const auto laser = slam::io::Json::parse(read(dir + "/laser.json"));
+  EXPECT_EQ(laser["frame"], slam::io::Json({{"x", 0.1}, {"y", 0.0}, {"yaw", 0.0}})) << laser;
+  EXPECT_EQ(laser["relations"]["translation_m"]["n"], 1) << laser;
+  EXPECT_LT(laser["relations"]["translation_m"]["mean"].get<double>(), 1e-6) << laser;
   EXPECT_EQ(slam::test::run(cmd + " --frame 0.1,0", &out), 2);
   EXPECT_NE(out.find("--frame: '0.1,0' is not X,Y,YAW"), std::string::npos) << out;
 }
@@ -122,9 +122,13 @@ TEST(SlamEvalCli, BadInputAndUsage) {
   EXPECT_NE(out.find("--relations and/or --ground-truth"), std::string::npos) << out;
   EXPECT_EQ(slam::test::run(exe() + " --estimate x --relations y --tolerance abc", &out), 2);
   EXPECT_NE(out.find("--tolerance: 'abc' is not a number"), std::string::npos) << out;
+  EXPECT_EQ(slam::test::run(exe() + " --estimate x --relations y --rpe-delta-m 0", &out), 2);
+  EXPECT_NE(out.find("--rpe-delta-m: '0' is not a positive number"), std::string::npos) << out;
   EXPECT_EQ(slam::test::run(exe() + " --bogus 1", &out), 2);
+  EXPECT_NE(out.find("slam_eval: "), std::string::npos) << out;
   EXPECT_EQ(slam::test::run(exe() + " --help", &out), 0);
-  EXPECT_NE(out.find("usage: slam_eval"), std::string::npos);
+  EXPECT_NE(out.find("Usage: slam_eval"), std::string::npos) << out;
+  EXPECT_NE(out.find("--ground-truth"), std::string::npos) << out;
 }
 
 }  // namespace

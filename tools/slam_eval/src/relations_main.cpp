@@ -9,73 +9,42 @@
 //                  [--revisit-max-per-start 4]
 // Exit status: 0 success; 1 bad input (message names the file) or no
 // relation of a requested kind; 2 bad command line.
-#include <cmath>
-#include <cstdlib>
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
 #include <iostream>
 #include <string>
 
+#include "slam/config/command_line.hpp"
 #include "slam/eval/trajectory_eval.hpp"
 #include "slam/io/error.hpp"
-
-namespace {
-
-constexpr const char* kUsage =
-    "usage: slam_relations --ground-truth GT.tum [--short OUT] [--revisits OUT]\n"
-    "                      [--short-spacing-m 1] [--short-distance-m 1] [--short-max-s 60]\n"
-    "                      [--revisit-spacing-m 2] [--revisit-min-gap-s 120] [--revisit-radius-m 1]\n"
-    "                      [--revisit-max-per-start 4]\n"
-    "  short:    from a pose every short-spacing-m of travel to the pose short-distance-m further on\n"
-    "            (if reached within short-max-s)\n"
-    "  revisits: from a pose every revisit-spacing-m of travel to the nearest pose of each later visit\n"
-    "            (at least revisit-min-gap-s later, within revisit-radius-m)\n";
-
-struct UsageError {
-  std::string what;
-};
-
-double positive(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d) || d <= 0)
-    throw UsageError{opt + ": '" + v + "' is not a positive number"};
-  return d;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string gt, short_out, revisit_out;
   slam::eval::RelationOptions o;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw UsageError{a.rfind("--", 0) == 0 ? a + ": missing value" : "unknown argument '" + a + "'"};
-      const std::string v = argv[++i];
-      if (a == "--ground-truth") gt = v;
-      else if (a == "--short") short_out = v;
-      else if (a == "--revisits") revisit_out = v;
-      else if (a == "--short-spacing-m") o.short_spacing_m = positive(a, v);
-      else if (a == "--short-distance-m") o.short_distance_m = positive(a, v);
-      else if (a == "--short-max-s") o.short_max_s = positive(a, v);
-      else if (a == "--revisit-spacing-m") o.revisit_spacing_m = positive(a, v);
-      else if (a == "--revisit-min-gap-s") o.revisit_min_gap_s = positive(a, v);
-      else if (a == "--revisit-radius-m") o.revisit_radius_m = positive(a, v);
-      else if (a == "--revisit-max-per-start") {
-        const double n = positive(a, v);
-        if (n != std::floor(n)) throw UsageError{a + ": expected a whole number"};
-        o.revisit_max_per_start = static_cast<int>(n);
-      } else throw UsageError{"unknown option '" + a + "'"};
-    }
-    if (gt.empty()) throw UsageError{"--ground-truth is required"};
-    if (short_out.empty() && revisit_out.empty()) throw UsageError{"give --short and/or --revisits"};
-  } catch (const UsageError& e) {
-    std::cerr << "slam_relations: " << e.what << "\n" << kUsage;
-    return 2;
-  }
+  CLI::App cli{"slam_relations: relations files from a dense ground-truth (or reference) trajectory.\n"
+               "  short:    from a pose every short-spacing-m of travel to the pose short-distance-m further on\n"
+               "            (if reached within short-max-s)\n"
+               "  revisits: from a pose every revisit-spacing-m of travel to the nearest pose of each later visit\n"
+               "            (at least revisit-min-gap-s later, within revisit-radius-m)",
+               "slam_relations"};
+  const auto& positive = slam::config::positive_number();
+  cli.add_option("--ground-truth", gt, "Dense trajectory, TUM format")->required();
+  cli.add_option("--short", short_out, "Write the short-term relations here");
+  cli.add_option("--revisits", revisit_out, "Write the revisit relations here");
+  cli.add_option("--short-spacing-m", o.short_spacing_m, "m of travel between short-term starts")->check(positive)->capture_default_str();
+  cli.add_option("--short-distance-m", o.short_distance_m, "m along the path to the pair's end")->check(positive)->capture_default_str();
+  cli.add_option("--short-max-s", o.short_max_s, "s at most to reach it")->check(positive)->capture_default_str();
+  cli.add_option("--revisit-spacing-m", o.revisit_spacing_m, "m of travel between revisit starts")->check(positive)->capture_default_str();
+  cli.add_option("--revisit-min-gap-s", o.revisit_min_gap_s, "s at least between visits")->check(positive)->capture_default_str();
+  cli.add_option("--revisit-radius-m", o.revisit_radius_m, "m at most between the two poses")->check(positive)->capture_default_str();
+  cli.add_option("--revisit-max-per-start", o.revisit_max_per_start, "later visits per start, at most")
+      ->check(slam::config::whole_number(1))
+      ->capture_default_str();
+  cli.footer("Exit status: 0 success; 1 bad input (the message names the file) or no relation of a requested kind;\n"
+             "2 bad command line.");
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
+  if (short_out.empty() && revisit_out.empty()) return slam::config::command_line_error(cli, "give --short and/or --revisits");
   try {
     const auto truth = slam::eval::read_planar_tum(gt);
     if (truth.size() < 2) slam::io::fail(gt, "needs at least two poses");

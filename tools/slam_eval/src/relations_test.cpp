@@ -1,11 +1,14 @@
 // make_relations and the slam_relations command line.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "slam/eval/trajectory_eval.hpp"
+#include "slam/io/json_file.hpp"
 #include "slam/io/tum.hpp"
 #include "test_support.hpp"
 
@@ -100,14 +103,14 @@ TEST(SlamRelationsCli, TheMetricSeesAMapThatDoesNotClose) {
   EXPECT_NE(out.find("0 unmatched"), std::string::npos) << out;
   EXPECT_NE(out.find("largest translation errors"), std::string::npos) << out;
   std::ifstream j(dir + "/r.json");
-  std::stringstream js;
-  js << j.rdbuf();
-  EXPECT_NE(js.str().find("\"median\": 0.4"), std::string::npos) << "every revisit sees the 0.4 m shift: " << js.str();
+  const auto revisit = slam::io::Json::parse(j);
+  EXPECT_NEAR(revisit["relations"]["translation_m"]["median"].get<double>(), 0.4, 1e-6)
+      << "every revisit sees the 0.4 m shift: " << revisit;
   ASSERT_EQ(test::run(eval + dir + "/short.relations --json " + dir + "/s.json", &out), 0) << out;
   std::ifstream k(dir + "/s.json");
-  std::stringstream ks;
-  ks << k.rdbuf();
-  EXPECT_NE(ks.str().find("\"median\": 0,"), std::string::npos) << "short pairs barely notice it: " << ks.str();
+  const auto short_term = slam::io::Json::parse(k);
+  EXPECT_LT(short_term["relations"]["translation_m"]["median"].get<double>(), 1e-6)
+      << "short pairs barely notice it: " << short_term;
   // Bad command lines and inputs.
   EXPECT_EQ(test::run(std::string(SLAM_RELATIONS_EXE) + " --ground-truth " + dir + "/gt.tum 2>&1", &out), 2);
   EXPECT_EQ(test::run(std::string(SLAM_RELATIONS_EXE) + " --ground-truth " + dir + "/none.tum --short x 2>&1", &out), 1);

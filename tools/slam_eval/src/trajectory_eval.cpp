@@ -2,6 +2,8 @@
 
 #include <mrpt/math/wrap2pi.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -352,33 +354,10 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string num(double v) { return std::isfinite(v) ? fmt("%.9g", v) : std::string("null"); }
-
-std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
-}
-
-std::string stats_json(const Stats& s) {
-  return "{\"n\": " + std::to_string(s.n) + ", \"mean\": " + num(s.mean) + ", \"std\": " + num(s.std) +
-         ", \"rmse\": " + num(s.rmse) + ", \"median\": " + num(s.median) + ", \"min\": " + num(s.min) +
-         ", \"max\": " + num(s.max) + "}";
+io::Json stats_json(const Stats& s) {
+  // Figures of an empty set are null (NaN is written as null).
+  return {{"n", s.n}, {"mean", s.mean}, {"std", s.std}, {"rmse", s.rmse},
+          {"median", s.median}, {"min", s.min}, {"max", s.max}};
 }
 
 std::string pm(const Stats& s, const char* unit, const char* f = "%.4f") {
@@ -444,58 +423,51 @@ std::string format_summary(const Report& r) {
   return o;
 }
 
-std::string to_json(const Report& r) {
-  std::string o = "{\n";
-  o += "  \"estimate\": " + quote(r.estimate_path) + ",\n";
-  o += "  \"estimate_poses\": " + std::to_string(r.estimate_poses) + ",\n";
-  o += "  \"tolerance_s\": " + num(r.tolerance) + ",\n";
-  o += "  \"frame\": {\"x\": " + num(r.frame.x()) + ", \"y\": " + num(r.frame.y()) + ", \"yaw\": " + num(r.frame.phi()) + "}";
+io::Json to_json(const Report& r) {
+  io::Json o = {{"estimate", r.estimate_path},
+                {"estimate_poses", r.estimate_poses},
+                {"tolerance_s", r.tolerance},
+                {"frame", {{"x", r.frame.x()}, {"y", r.frame.y()}, {"yaw", r.frame.phi()}}}};
   if (r.has_relations) {
     const auto& x = r.relations;
-    o += ",\n  \"relations\": {\n";
-    o += "    \"file\": " + quote(r.relations_path) + ",\n";
-    o += "    \"total\": " + std::to_string(x.total) + ",\n";
-    o += "    \"evaluated\": " + std::to_string(x.evaluated) + ",\n";
-    o += "    \"unmatched\": " + std::to_string(x.unmatched) + ",\n";
-    o += "    \"translation_m\": " + stats_json(x.trans) + ",\n";
-    o += "    \"rotation_deg\": " + stats_json(x.rot_deg) + ",\n";
-    o += "    \"translation_sq_m2\": " + stats_json(x.trans_sq) + ",\n";
-    o += "    \"rotation_sq_deg2\": " + stats_json(x.rot_sq_deg) + ",\n";
-    o += "    \"worst\": [";
-    for (std::size_t k = 0; k < x.worst.size(); ++k) {
-      const auto& w = x.worst[k];
-      o += k ? ", " : "";
-      o += "{\"line\": " + std::to_string(w.index < r.relation_list.size() ? r.relation_list[w.index].line : 0);
-      if (w.index < r.relation_list.size())
-        o += ", \"t1\": " + fmt("%.6f", r.relation_list[w.index].t1) + ", \"t2\": " + fmt("%.6f", r.relation_list[w.index].t2);
-      o += ", \"translation_m\": " + num(w.trans) + ", \"rotation_deg\": " + num(w.rot_deg) + "}";
+    io::Json worst = io::Json::array();
+    for (const auto& w : x.worst) {
+      io::Json e = {{"line", w.index < r.relation_list.size() ? r.relation_list[w.index].line : 0}};
+      if (w.index < r.relation_list.size()) {
+        e["t1"] = r.relation_list[w.index].t1;
+        e["t2"] = r.relation_list[w.index].t2;
+      }
+      e["translation_m"] = w.trans;
+      e["rotation_deg"] = w.rot_deg;
+      worst.push_back(std::move(e));
     }
-    o += "]\n";
-    o += "  }";
+    o["relations"] = {{"file", r.relations_path},
+                      {"total", x.total},
+                      {"evaluated", x.evaluated},
+                      {"unmatched", x.unmatched},
+                      {"translation_m", stats_json(x.trans)},
+                      {"rotation_deg", stats_json(x.rot_deg)},
+                      {"translation_sq_m2", stats_json(x.trans_sq)},
+                      {"rotation_sq_deg2", stats_json(x.rot_sq_deg)},
+                      {"worst", std::move(worst)}};
   }
   if (r.has_ground_truth) {
     const auto& a = r.ate;
-    o += ",\n  \"ate\": {\n";
-    o += "    \"ground_truth\": " + quote(r.ground_truth_path) + ",\n";
-    o += "    \"associated\": " + std::to_string(a.associated) + ",\n";
-    o += "    \"unassociated\": " + std::to_string(a.unassociated) + ",\n";
-    o += "    \"alignment\": {\"x\": " + num(a.alignment.x()) + ", \"y\": " + num(a.alignment.y()) +
-         ", \"yaw_deg\": " + num(a.alignment.phi() * kRadToDeg) + "},\n";
-    o += "    \"aligned_m\": " + stats_json(a.aligned) + ",\n";
-    o += "    \"unaligned_m\": " + stats_json(a.unaligned) + ",\n";
-    o += "    \"aligned_rot_deg\": " + stats_json(a.aligned_rot_deg) + ",\n";
-    o += "    \"unaligned_rot_deg\": " + stats_json(a.unaligned_rot_deg) + "\n";
-    o += "  },\n";
+    o["ate"] = {{"ground_truth", r.ground_truth_path},
+                {"associated", a.associated},
+                {"unassociated", a.unassociated},
+                {"alignment", {{"x", a.alignment.x()}, {"y", a.alignment.y()}, {"yaw_deg", a.alignment.phi() * kRadToDeg}}},
+                {"aligned_m", stats_json(a.aligned)},
+                {"unaligned_m", stats_json(a.unaligned)},
+                {"aligned_rot_deg", stats_json(a.aligned_rot_deg)},
+                {"unaligned_rot_deg", stats_json(a.unaligned_rot_deg)}};
     const auto& p = r.rpe;
-    o += "  \"rpe\": {\n";
-    o += "    \"delta\": " + num(p.delta) + ",\n";
-    o += "    \"delta_unit\": " + quote(p.unit) + ",\n";
-    o += "    \"pairs\": " + std::to_string(p.pairs) + ",\n";
-    o += "    \"translation_m\": " + stats_json(p.trans) + ",\n";
-    o += "    \"rotation_deg\": " + stats_json(p.rot_deg) + "\n";
-    o += "  }";
+    o["rpe"] = {{"delta", p.delta},
+                {"delta_unit", p.unit},
+                {"pairs", p.pairs},
+                {"translation_m", stats_json(p.trans)},
+                {"rotation_deg", stats_json(p.rot_deg)}};
   }
-  o += "\n}\n";
   return o;
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <sstream>
 
@@ -304,13 +306,22 @@ TEST(Report, JsonHasEveryKeyAndNullForEmptyStats) {
   rep.ground_truth_path = "gt.tum";
   rep.ate = slam::eval::evaluate_ate(curvy(20), curvy(20));
   rep.rpe = slam::eval::evaluate_rpe(curvy(20), curvy(20));
-  const std::string j = slam::eval::to_json(rep);
-  for (const char* key :
-       {"\"estimate\": \"a \\\"b\\\".tum\"", "\"tolerance_s\"", "\"relations\"", "\"total\": 1", "\"evaluated\": 0",
-        "\"unmatched\": 1", "\"translation_m\": {\"n\": 0, \"mean\": null", "\"rotation_deg\"",
-        "\"translation_sq_m2\"", "\"rotation_sq_deg2\"", "\"ate\"", "\"alignment\"", "\"yaw_deg\"", "\"aligned_m\"",
-        "\"unaligned_m\"", "\"rpe\"", "\"delta_unit\": \"m\"", "\"pairs\""})
-    EXPECT_NE(j.find(key), std::string::npos) << key << "\n" << j;
+  const auto j = slam::io::Json::parse(slam::io::json_text(slam::eval::to_json(rep)));
+  EXPECT_EQ(j["estimate"], "a \"b\".tum");
+  EXPECT_TRUE(j["tolerance_s"].is_number());
+  EXPECT_EQ(j["relations"]["total"], 1);
+  EXPECT_TRUE(j["relations"]["total"].is_number_integer());
+  EXPECT_EQ(j["relations"]["evaluated"], 0);
+  EXPECT_EQ(j["relations"]["unmatched"], 1);
+  EXPECT_EQ(j["relations"]["translation_m"]["n"], 0);
+  EXPECT_TRUE(j["relations"]["translation_m"]["mean"].is_null()) << j;
+  for (const char* key : {"rotation_deg", "translation_sq_m2", "rotation_sq_deg2", "worst"})
+    EXPECT_TRUE(j["relations"].contains(key)) << key;
+  for (const char* key : {"alignment", "aligned_m", "unaligned_m", "aligned_rot_deg", "unaligned_rot_deg"})
+    EXPECT_TRUE(j["ate"].contains(key)) << key;
+  EXPECT_TRUE(j["ate"]["alignment"].contains("yaw_deg"));
+  EXPECT_EQ(j["rpe"]["delta_unit"], "m");
+  EXPECT_TRUE(j["rpe"]["pairs"].is_number_integer());
   const std::string s = slam::eval::format_summary(rep);
   EXPECT_NE(s.find("0 evaluated, 1 unmatched"), std::string::npos) << s;
 }

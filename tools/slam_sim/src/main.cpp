@@ -1,33 +1,18 @@
 // slam_sim: generates a UCSD ECE276A-format data set with ground truth from a
 // world/scenario ini file.
+#include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "slam/config/command_line.hpp"
 #include "slam/io/error.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "slam/sim/simulator.hpp"
-
-namespace {
-
-void usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: slam_sim --ini config/sim/<world>.ini --out DIR [--seed N] [--set SECTION.KEY=VALUE]...\n"
-               "                [--threads N] [--quiet]\n"
-               "  --ini FILE    world and scenario (MRPT ini dialect; see config/sim/*.ini)\n"
-               "  --set S.K=V   replaces (or adds) key K of section [S] (repeatable), e.g. lidar.beams=1081\n"
-               "  --out DIR     output folder (created; files of an earlier run are replaced)\n"
-               "  --seed N      overrides [world] seed (all noise streams derive from it)\n"
-               "  --threads N   worker threads (default: all cores)\n"
-               "  --quiet       no progress or summary on stderr\n");
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string ini, out;
@@ -35,44 +20,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int threads = 0;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "slam_sim: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto integer = [&](const std::string& v, long long lo) {
-      char* end = nullptr;
-      const long long n = std::strtoll(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < lo) {
-        std::fprintf(stderr, "slam_sim: %s expects an integer >= %lld, got '%s'\n", a.c_str(), lo, v.c_str());
-        std::exit(2);
-      }
-      return n;
-    };
-    if (a == "--ini") ini = value();
-    else if (a == "--out") out = value();
-    else if (a == "--seed") seed = integer(value(), 0);
-    else if (a == "--set") overrides.push_back(value());
-    else if (a == "--threads") threads = static_cast<int>(integer(value(), 1));
-    else if (a == "--quiet") quiet = true;
-    else if (a == "-h" || a == "--help") {
-      usage(stdout);
-      return 0;
-    } else {
-      std::fprintf(stderr, "slam_sim: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
-  if (ini.empty() || out.empty()) {
-    std::fprintf(stderr, "slam_sim: --ini and --out are required\n");
-    usage(stderr);
-    return 2;
-  }
+  CLI::App cli{"slam_sim: generates a UCSD ECE276A-format data set with ground truth from a world/scenario ini file.",
+               "slam_sim"};
+  cli.add_option("--ini", ini, "World and scenario (MRPT ini dialect; see config/sim/*.ini)")->required();
+  cli.add_option("--out", out, "Output folder (created; files of an earlier run are replaced)")->required();
+  cli.add_option("--seed", seed, "Overrides [world] seed (all noise streams derive from it)")
+      ->check(slam::config::whole_number(0));
+  cli.add_option("--set", overrides, "S.K=V: replaces (or adds) key K of section [S] (repeatable), e.g. lidar.beams=1081")
+      ->take_all()
+      ->expected(1);
+  cli.add_option("--threads", threads, "Worker threads (default: all cores)")->check(slam::config::whole_number(1));
+  cli.add_flag("--quiet", quiet, "No progress or summary on stderr");
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
   const bool tty = !quiet && ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   try {

@@ -1,6 +1,7 @@
 #include "slam/sim/simulator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 
@@ -15,6 +17,7 @@
 #include "slam/io/carmen.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/io/json_file.hpp"
 #include "slam/io/map_image.hpp"
 #include "slam/io/npz.hpp"
 #include "slam/io/tum.hpp"
@@ -51,9 +54,9 @@ std::string num(double v) {
   return buf;
 }
 
-std::string rgb_json(Rgb c) {
-  return "[" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + "]";
-}
+io::Json rgb_json(Rgb c) { return {c.r, c.g, c.b}; }
+
+io::Json pose_json(const mrpt::poses::CPose2D& p) { return {p.x(), p.y(), p.phi()}; }
 
 double segment_distance(V2 p, V2 a, V2 b) {
   const V2 e = b - a;
@@ -158,59 +161,76 @@ void remove_stale(const fs::path& dir, const std::string& prefix, std::size_t co
   }
 }
 
-std::string world_json(const Scenario& sc, const SimSummary& s, const EncoderData& enc, const ImuData& imu,
-                       const std::vector<Jump>& jumps) {
+io::Json robot_json(const Scenario& sc, const EncoderData& enc) {
   const auto& r = sc.robot;
-  const auto& k = r.kinect;
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"generator\": \"slam_sim\",\n  \"format\": \""
-    << (sc.output.format == OutputOptions::Format::Carmen ? "carmen" : "ece276a") << "\",\n  \"name\": \"" << sc.name << "\",\n  \"seed\": " << sc.seed
-    << ",\n  \"dataset\": " << sc.dataset << ",\n  \"start_time\": " << num(sc.start_time)
-    << ",\n  \"duration\": " << num(s.duration) << ",\n  \"path_length\": " << num(s.path_length) << ",\n";
-  j << "  \"frames\": \"world: x-y floor plane, z up; body: x forward, y left, z up, origin on the floor between "
-       "the wheels; poses in ground_truth/*.tum are body poses\",\n";
-  j << "  \"robot\": {\"meters_per_tick\": " << num(r.meters_per_tick) << ", \"track_width\": " << num(r.track_width)
-    << ", \"wheelbase\": " << num(r.wheelbase) << ", \"wheel_scale_FR_FL_RR_RL\": [" << num(enc.scale[0]) << ", "
-    << num(enc.scale[1]) << ", " << num(enc.scale[2]) << ", " << num(enc.scale[3]) << "]},\n";
-  j << "  \"encoders\": {\"rate\": " << num(sc.encoders.clock.rate) << ", \"jitter\": " << num(sc.encoders.clock.jitter)
-    << ", \"slip_std\": " << num(sc.encoders.slip_std) << ", \"samples\": " << s.encoders << "},\n";
-  j << "  \"imu\": {\"position\": [0, 0, 0], \"rate\": " << num(sc.imu.clock.rate) << ", \"gyro_noise\": "
-    << num(sc.imu.gyro_noise) << ", \"gyro_bias_walk\": " << num(sc.imu.gyro_bias_walk) << ", \"gyro_bias_initial\": ["
-    << num(imu.gyro_bias0[0]) << ", " << num(imu.gyro_bias0[1]) << ", " << num(imu.gyro_bias0[2])
-    << "], \"accel_noise_g\": " << num(sc.imu.accel_noise) << ", \"accel_bias_g\": [" << num(imu.accel_bias[0]) << ", "
-    << num(imu.accel_bias[1]) << ", " << num(imu.accel_bias[2]) << "], \"samples\": " << s.imu << "},\n";
-  j << "  \"lidar\": {\"x\": " << num(r.lidar_x) << ", \"y\": " << num(r.lidar_y) << ", \"z\": " << num(r.lidar_z)
-    << ", \"roll\": 0, \"pitch\": 0, \"yaw\": 0, \"rate\": " << num(sc.lidar.clock.rate) << ", \"beams\": " << sc.lidar.beams
-    << ", \"angle_min\": " << num(sc.lidar.angle_min) << ", \"angle_increment\": " << num(sc.lidar.increment)
-    << ", \"range_min\": " << num(sc.lidar.range_min) << ", \"range_max\": " << num(sc.lidar.range_max)
-    << ", \"range_noise\": " << num(sc.lidar.range_noise) << ", \"dropout\": " << num(sc.lidar.dropout)
-    << ", \"dropout_value\": 0, \"no_return_value\": " << num(sc.lidar.range_max)
-    << ", \"valid\": \"range_min <= r < range_max\", \"scans\": " << s.scans << "},\n";
-  j << "  \"kinect\": {\"x\": " << num(k.x) << ", \"y\": " << num(k.y) << ", \"z\": " << num(k.z) << ", \"roll\": "
-    << num(k.roll) << ", \"pitch\": " << num(k.pitch) << ", \"yaw\": " << num(k.yaw)
-    << ", \"rotation_order\": \"ZYX (yaw, pitch, roll); positive pitch looks down\", \"width\": " << k.width
-    << ", \"height\": " << k.height << ", \"fx\": " << num(k.fx) << ", \"fy\": " << num(k.fy) << ", \"cx\": "
-    << num(k.cx) << ", \"cy\": " << num(k.cy) << ", \"rate\": " << num(sc.kinect.clock.rate) << ", \"min_depth\": "
-    << num(sc.kinect.min_depth) << ", \"max_depth\": " << num(sc.kinect.max_depth)
-    << ", \"invalid_disparity\": " << kInvalidDisparity << ", \"disparity_frames\": " << s.disparity
-    << ", \"rgb_frames\": " << s.rgb << "},\n";
-  j << "  \"walls\": " << sc.world.walls.size() << ", \"boxes\": " << sc.world.boxes.size()
-    << ", \"cylinders\": " << sc.world.cylinders.size() << ",\n";
-  j << "  \"ramps\": [";
-  for (std::size_t i = 0; i < sc.world.ramps.size(); ++i) {
-    const auto& rp = sc.world.ramps[i];
-    j << (i ? ", " : "") << "{\"center\": [" << num(rp.center.x) << ", " << num(rp.center.y) << "], \"length\": "
-      << num(rp.length) << ", \"width\": " << num(rp.width) << ", \"yaw\": " << num(rp.yaw) << ", \"rise\": "
-      << num(rp.rise) << ", \"flat\": " << num(rp.flat) << ", \"side_color\": " << rgb_json(rp.side_color) << "}";
-  }
-  j << "],\n  \"teleports\": [";
-  auto pose = [](const mrpt::poses::CPose2D& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.phi()) + "]"; };
-  for (std::size_t i = 0; i < jumps.size(); ++i)
-    j << (i ? ", " : "") << "{\"stamp\": " << num(sc.start_time + jumps[i].t) << ", \"from\": " << pose(jumps[i].from)
-      << ", \"to\": " << pose(jumps[i].to) << "}";
-  j << "],\n  \"min_clearance\": " << num(s.min_clearance) << "\n}\n";
-  return j.str();
+  return {{"meters_per_tick", r.meters_per_tick},
+          {"track_width", r.track_width},
+          {"wheelbase", r.wheelbase},
+          {"wheel_scale_FR_FL_RR_RL", {enc.scale[0], enc.scale[1], enc.scale[2], enc.scale[3]}}};
+}
+
+io::Json imu_json(const Scenario& sc, const SimSummary& s, const ImuData& imu) {
+  return {{"position", {0, 0, 0}},
+          {"rate", sc.imu.clock.rate},
+          {"gyro_noise", sc.imu.gyro_noise},
+          {"gyro_bias_walk", sc.imu.gyro_bias_walk},
+          {"gyro_bias_initial", {imu.gyro_bias0[0], imu.gyro_bias0[1], imu.gyro_bias0[2]}},
+          {"accel_noise_g", sc.imu.accel_noise},
+          {"accel_bias_g", {imu.accel_bias[0], imu.accel_bias[1], imu.accel_bias[2]}},
+          {"samples", s.imu}};
+}
+
+io::Json lidar_json(const Scenario& sc, const SimSummary& s) {
+  const auto& r = sc.robot;
+  const auto& l = sc.lidar;
+  return {{"x", r.lidar_x}, {"y", r.lidar_y}, {"z", r.lidar_z}, {"roll", 0}, {"pitch", 0}, {"yaw", 0},
+          {"rate", l.clock.rate}, {"beams", l.beams}, {"angle_min", l.angle_min}, {"angle_increment", l.increment},
+          {"range_min", l.range_min}, {"range_max", l.range_max}, {"range_noise", l.range_noise},
+          {"dropout", l.dropout}, {"dropout_value", 0}, {"no_return_value", l.range_max},
+          {"valid", "range_min <= r < range_max"}, {"scans", s.scans}};
+}
+
+io::Json kinect_json(const Scenario& sc, const SimSummary& s) {
+  const auto& k = sc.robot.kinect;
+  return {{"x", k.x}, {"y", k.y}, {"z", k.z}, {"roll", k.roll}, {"pitch", k.pitch}, {"yaw", k.yaw},
+          {"rotation_order", "ZYX (yaw, pitch, roll); positive pitch looks down"},
+          {"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy},
+          {"rate", sc.kinect.clock.rate}, {"min_depth", sc.kinect.min_depth}, {"max_depth", sc.kinect.max_depth},
+          {"invalid_disparity", kInvalidDisparity}, {"disparity_frames", s.disparity}, {"rgb_frames", s.rgb}};
+}
+
+/// ground_truth/world.json: what a user needs to know about the data set
+/// (generator, sensors and their mounts, the world's parts, teleports).
+io::Json world_json(const Scenario& sc, const SimSummary& s, const EncoderData& enc, const ImuData& imu,
+                    const std::vector<Jump>& jumps) {
+  io::Json ramps = io::Json::array(), teleports = io::Json::array();
+  for (const auto& rp : sc.world.ramps)
+    ramps.push_back({{"center", {rp.center.x, rp.center.y}}, {"length", rp.length}, {"width", rp.width},
+                     {"yaw", rp.yaw}, {"rise", rp.rise}, {"flat", rp.flat}, {"side_color", rgb_json(rp.side_color)}});
+  for (const auto& j : jumps)
+    teleports.push_back({{"stamp", sc.start_time + j.t}, {"from", pose_json(j.from)}, {"to", pose_json(j.to)}});
+  return {{"generator", "slam_sim"},
+          {"format", sc.output.format == OutputOptions::Format::Carmen ? "carmen" : "ece276a"},
+          {"name", sc.name},
+          {"seed", sc.seed},
+          {"dataset", sc.dataset},
+          {"start_time", sc.start_time},
+          {"duration", s.duration},
+          {"path_length", s.path_length},
+          {"frames", "world: x-y floor plane, z up; body: x forward, y left, z up, origin on the floor between the "
+                     "wheels; poses in ground_truth/*.tum are body poses"},
+          {"robot", robot_json(sc, enc)},
+          {"encoders", {{"rate", sc.encoders.clock.rate}, {"jitter", sc.encoders.clock.jitter},
+                        {"slip_std", sc.encoders.slip_std}, {"samples", s.encoders}}},
+          {"imu", imu_json(sc, s, imu)},
+          {"lidar", lidar_json(sc, s)},
+          {"kinect", kinect_json(sc, s)},
+          {"walls", sc.world.walls.size()},
+          {"boxes", sc.world.boxes.size()},
+          {"cylinders", sc.world.cylinders.size()},
+          {"ramps", std::move(ramps)},
+          {"teleports", std::move(teleports)},
+          {"min_clearance", s.min_clearance}};
 }
 
 /// The run as a CARMEN log: ODOM lines at the encoder stamps (the encoders'
@@ -276,142 +296,84 @@ void write_carmen_log(const std::string& path, const Scenario& sc, const Encoder
   io::write_carmen(path, log, wo);
 }
 
-}  // namespace
+/// Path length of the body centre (planar poses at 20 Hz; a teleport is no
+/// travel) and the closest the body comes to a wall or obstacle.
+void path_summary(const Scenario& sc, const TrueMotion& motion, SimSummary& sum) {
+  // Path length of the body centre, from the planar poses at 20 Hz.
+  auto prev = motion.pose2d(0);
+  sum.min_clearance = std::numeric_limits<double>::infinity();
+  double worst_t = 0;
+  std::size_t next_jump = 0;
+  for (double t = 0.05; t <= motion.duration(); t += 0.05) {
+    const auto p = motion.pose2d(t);
+    bool jumped = false;  // a teleport is no travel
+    while (next_jump < motion.jumps().size() && motion.jumps()[next_jump].t <= t) ++next_jump, jumped = true;
+    if (!jumped) sum.path_length += std::hypot(p.x() - prev.x(), p.y() - prev.y());
+    prev = p;
+    const double c = clearance(sc.world, {p.x(), p.y()});
+    if (c < sum.min_clearance) sum.min_clearance = c, worst_t = t;
+  }
+  if (sum.min_clearance < 0.3)
+    sum.warnings.push_back("the path passes " + num(sum.min_clearance) + " m from a wall or obstacle at t = " +
+                           num(worst_t) + " s (the robot is ~0.3 m in radius)");
+}
 
-SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
-  auto progress = [&](const std::string& stage, std::size_t done, std::size_t total) {
-    if (opt.progress) opt.progress(stage, done, total);
-  };
-  const fs::path out(out_dir), gt = out / "ground_truth";
-  std::error_code ec;
-  fs::create_directories(gt, ec);
-  if (ec) io::fail(out_dir, "cannot create output folder: " + ec.message());
+/// The Kinect streams' stamps (run time), disparity and RGB on their own clocks.
+void kinect_stamps(const Scenario& sc, const TrueMotion& motion, std::vector<double>& td, std::vector<double>& tr) {
+  std::mt19937_64 clock_d(stream_seed(sc.seed, "kinect/disparity_clock"));
+  std::mt19937_64 clock_r(stream_seed(sc.seed, "kinect/rgb_clock"));
+  td = make_stamps(sc.kinect.clock, motion.duration(), clock_d);
+  ClockOptions rc = sc.kinect.clock;
+  rc.start_delay += sc.kinect.rgb_offset;
+  tr = make_stamps(rc, motion.duration(), clock_r);
+  if (sc.kinect.max_frames > 0) {
+    td.resize(std::min<std::size_t>(td.size(), sc.kinect.max_frames));
+    tr.resize(std::min<std::size_t>(tr.size(), sc.kinect.max_frames));
+  }
+}
+
+/// Renders and writes every frame, each at its own true pose, in parallel.
+void render_kinect_frames(const Scenario& sc, const TrueMotion& motion, const Scene& scene, const std::vector<double>& td,
+                          const std::vector<double>& tr, const fs::path& ddir, const fs::path& rdir,
+                          const std::function<void(const std::string&, std::size_t, std::size_t)>& progress) {
   const std::string N = std::to_string(sc.dataset);
+  fs::create_directories(ddir);
+  fs::create_directories(rdir);
+  const std::uint64_t kseed = stream_seed(sc.seed, "kinect");
+  const std::size_t total = td.size() + tr.size();
+  std::mutex m;
+  std::size_t done = 0;
+  parallel::for_each(total, [&](std::size_t f) {
+    if (f < td.size()) {
+      std::mt19937_64 rng(stream_seed(kseed, "disparity" + std::to_string(f)));
+      const auto img = render_disparity(scene, sc.robot.kinect, motion.pose3d(td[f]), sc.kinect, rng);
+      io::write_depth_png((ddir / ("disparity" + N + "_" + std::to_string(f + 1) + ".png")).string(), img);
+    } else {
+      const std::size_t g = f - td.size();
+      const auto img = render_rgb(scene, sc.robot.kinect, motion.pose3d(tr[g]), sc.kinect);
+      io::write_color_png((rdir / ("rgb" + N + "_" + std::to_string(g + 1) + ".png")).string(), img);
+    }
+    std::lock_guard<std::mutex> lock(m);
+    progress("kinect frames", ++done, total);
+  });
+}
+
+/// ground_truth/: the true poses at every sensor stamp and per stream (TUM),
+/// the true occupancy map and floor colour (map_server PNG + YAML).
+/// `stamps`: encoders, IMU, lidar, disparity, RGB (run time).
+void write_ground_truth(const Scenario& sc, const TrueMotion& motion, const FloorTexture& floor, const fs::path& gt,
+                        const std::array<const std::vector<double>*, 5>& stamps) {
   const double t0 = sc.start_time;
-
-  SimSummary sum;
-  progress("motion", 0, 1);
-  const TrueMotion motion = make_motion(sc);
-  sum.duration = motion.duration();
-  {
-    // Path length of the body centre, from the planar poses at 20 Hz.
-    auto prev = motion.pose2d(0);
-    sum.min_clearance = std::numeric_limits<double>::infinity();
-    double worst_t = 0;
-    std::size_t next_jump = 0;
-    for (double t = 0.05; t <= motion.duration(); t += 0.05) {
-      const auto p = motion.pose2d(t);
-      bool jumped = false;  // a teleport is no travel
-      while (next_jump < motion.jumps().size() && motion.jumps()[next_jump].t <= t) ++next_jump, jumped = true;
-      if (!jumped) sum.path_length += std::hypot(p.x() - prev.x(), p.y() - prev.y());
-      prev = p;
-      const double c = clearance(sc.world, {p.x(), p.y()});
-      if (c < sum.min_clearance) sum.min_clearance = c, worst_t = t;
-    }
-    if (sum.min_clearance < 0.3)
-      sum.warnings.push_back("the path passes " + num(sum.min_clearance) + " m from a wall or obstacle at t = " +
-                             num(worst_t) + " s (the robot is ~0.3 m in radius)");
-  }
-
-  progress("floor texture", 0, 1);
-  const FloorTexture floor = make_floor_texture(sc.world);
-  const Scene scene(sc.world, &floor);
-
-  progress("encoders", 0, 1);
-  const EncoderData enc = simulate_encoders(motion, sc.encoders, sc.robot, sc.seed);
-  const ImuData imu = simulate_imu(motion, sc.imu, sc.seed);
-  sum.encoders = enc.t.size();
-  sum.imu = imu.t.size();
-  if (enc.t.size() < 2 || imu.t.size() < 2) io::fail(sc.ini_path, "[motion]: the run is too short to hold sensor data");
-  const bool carmen = sc.output.format == OutputOptions::Format::Carmen;
-  if (!carmen) {
-    io::write_npz((out / ("Encoders" + N + ".npz")).string(),
-                  {{"counts", NpyArray::from_int16(enc.counts, {4, enc.t.size()})},
-                   {"time_stamps", NpyArray::from_double(absolute(enc.t, t0), {enc.t.size()})}},
-                  true);
-    io::write_npz((out / ("Imu" + N + ".npz")).string(),
-                  {{"angular_velocity", NpyArray::from_double(imu.gyro, {3, imu.t.size()})},
-                   {"linear_acceleration", NpyArray::from_double(imu.accel, {3, imu.t.size()})},
-                   {"time_stamps", NpyArray::from_double(absolute(imu.t, t0), {imu.t.size()})}},
-                  true);
-  }
-
-  progress("lidar", 0, 1);
-  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed);
-  sum.scans = lidar.t.size();
-  const auto& L = sc.lidar;
-  if (carmen) {
-    progress("carmen log", 0, 1);
-    write_carmen_log((out / "log.clf.gz").string(), sc, enc, imu, lidar);
-  } else {
-    io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
-                  {{"angle_min", NpyArray::scalar(L.angle_min)},
-                   {"angle_max", NpyArray::scalar(L.angle_min + (L.beams - 1) * L.increment)},
-                   {"angle_increment", NpyArray::scalar(L.increment)},
-                   {"range_min", NpyArray::scalar(L.range_min)},
-                   {"range_max", NpyArray::scalar(L.range_max)},
-                   {"ranges", NpyArray::from_float(lidar.ranges, {static_cast<std::size_t>(L.beams), lidar.t.size()})},
-                   {"time_stamps", NpyArray::from_double(absolute(lidar.t, t0), {lidar.t.size()})}},
-                  true);
-  }
-
-  // Kinect: disparity and RGB on their own clocks, each frame rendered at its own true pose.
-  std::vector<double> td, tr;
-  if (sc.kinect.enabled) {
-    std::mt19937_64 clock_d(stream_seed(sc.seed, "kinect/disparity_clock"));
-    std::mt19937_64 clock_r(stream_seed(sc.seed, "kinect/rgb_clock"));
-    td = make_stamps(sc.kinect.clock, motion.duration(), clock_d);
-    ClockOptions rc = sc.kinect.clock;
-    rc.start_delay += sc.kinect.rgb_offset;
-    tr = make_stamps(rc, motion.duration(), clock_r);
-    if (sc.kinect.max_frames > 0) {
-      td.resize(std::min<std::size_t>(td.size(), sc.kinect.max_frames));
-      tr.resize(std::min<std::size_t>(tr.size(), sc.kinect.max_frames));
-    }
-  }
-  sum.disparity = td.size();
-  sum.rgb = tr.size();
-  const fs::path ddir = out / "dataRGBD" / ("Disparity" + N), rdir = out / "dataRGBD" / ("RGB" + N);
-  if (sc.kinect.enabled) {
-    fs::create_directories(ddir);
-    fs::create_directories(rdir);
-    const std::uint64_t kseed = stream_seed(sc.seed, "kinect");
-    const std::size_t total = td.size() + tr.size();
-    std::mutex m;
-    std::size_t done = 0;
-    parallel::for_each(total, [&](std::size_t f) {
-      if (f < td.size()) {
-        std::mt19937_64 rng(stream_seed(kseed, "disparity" + std::to_string(f)));
-        const auto img = render_disparity(scene, sc.robot.kinect, motion.pose3d(td[f]), sc.kinect, rng);
-        io::write_depth_png((ddir / ("disparity" + N + "_" + std::to_string(f + 1) + ".png")).string(), img);
-      } else {
-        const std::size_t g = f - td.size();
-        const auto img = render_rgb(scene, sc.robot.kinect, motion.pose3d(tr[g]), sc.kinect);
-        io::write_color_png((rdir / ("rgb" + N + "_" + std::to_string(g + 1) + ".png")).string(), img);
-      }
-      std::lock_guard<std::mutex> lock(m);
-      progress("kinect frames", ++done, total);
-    });
-  }
-  remove_stale(ddir, "disparity" + N, td.size());
-  remove_stale(rdir, "rgb" + N, tr.size());
-  // Kinect<N>.npz needs at least one stamp per stream to load; an empty run keeps the key with no samples.
-  if (!carmen)
-    io::write_npz((out / ("Kinect" + N + ".npz")).string(),
-                  {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
-                   {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
-                  true);
-
-  // Ground truth.
-  progress("ground truth", 0, 1);
-  std::vector<double> all = enc.t;
-  for (const auto& v : {std::cref(imu.t), std::cref(lidar.t), std::cref(td), std::cref(tr)})
-    all.insert(all.end(), v.get().begin(), v.get().end());
+  const auto& lidar_t = *stamps[2];
+  const auto& td = *stamps[3];
+  const auto& tr = *stamps[4];
+  std::vector<double> all = *stamps[0];
+  for (std::size_t k = 1; k < stamps.size(); ++k) all.insert(all.end(), stamps[k]->begin(), stamps[k]->end());
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
   const std::string body = "true body pose (x forward, y left, z up; origin on the floor) in the world frame";
   io::write_tum((gt / "trajectory.tum").string(), poses_at(motion, all, t0), body + " at every sensor stamp");
-  io::write_tum((gt / "lidar.tum").string(), poses_at(motion, lidar.t, t0), body + " at each Hokuyo stamp");
+  io::write_tum((gt / "lidar.tum").string(), poses_at(motion, lidar_t, t0), body + " at each Hokuyo stamp");
   io::write_tum((gt / "disparity.tum").string(), poses_at(motion, td, t0), body + " at each disparity stamp");
   io::write_tum((gt / "rgb.tum").string(), poses_at(motion, tr, t0), body + " at each RGB stamp");
 
@@ -431,7 +393,98 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   io::write_color_png((gt / "floor_texture.png").string(), tex);
   io::write_map_yaml((gt / "floor_texture.yaml").string(), "floor_texture.png", geo_ref(floor.resolution, floor.origin),
                      {"true floor colour seen from above; row 0 is the top (max y), origin is the lower-left corner", false});
-  io::write_text_file((gt / "world.json").string(), world_json(sc, sum, enc, imu, motion.jumps()));
+}
+
+/// Encoders<N>.npz and Imu<N>.npz (ECE276A layout, absolute stamps).
+void write_encoder_and_imu_npz(const fs::path& out, const std::string& N, double t0, const EncoderData& enc,
+                               const ImuData& imu) {
+  io::write_npz((out / ("Encoders" + N + ".npz")).string(),
+                {{"counts", NpyArray::from_int16(enc.counts, {4, enc.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(enc.t, t0), {enc.t.size()})}},
+                true);
+  io::write_npz((out / ("Imu" + N + ".npz")).string(),
+                {{"angular_velocity", NpyArray::from_double(imu.gyro, {3, imu.t.size()})},
+                 {"linear_acceleration", NpyArray::from_double(imu.accel, {3, imu.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(imu.t, t0), {imu.t.size()})}},
+                true);
+}
+
+/// Hokuyo<N>.npz (ECE276A layout, absolute stamps).
+void write_hokuyo_npz(const fs::path& out, const std::string& N, double t0, const LidarOptions& L, const LidarData& lidar) {
+  io::write_npz((out / ("Hokuyo" + N + ".npz")).string(),
+                {{"angle_min", NpyArray::scalar(L.angle_min)},
+                 {"angle_max", NpyArray::scalar(L.angle_min + (L.beams - 1) * L.increment)},
+                 {"angle_increment", NpyArray::scalar(L.increment)},
+                 {"range_min", NpyArray::scalar(L.range_min)},
+                 {"range_max", NpyArray::scalar(L.range_max)},
+                 {"ranges", NpyArray::from_float(lidar.ranges, {static_cast<std::size_t>(L.beams), lidar.t.size()})},
+                 {"time_stamps", NpyArray::from_double(absolute(lidar.t, t0), {lidar.t.size()})}},
+                true);
+}
+
+}  // namespace
+
+SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
+  const std::function<void(const std::string&, std::size_t, std::size_t)> progress =
+      [&](const std::string& stage, std::size_t done, std::size_t total) {
+        if (opt.progress) opt.progress(stage, done, total);
+      };
+  const fs::path out(out_dir), gt = out / "ground_truth";
+  std::error_code ec;
+  fs::create_directories(gt, ec);
+  if (ec) io::fail(out_dir, "cannot create output folder: " + ec.message());
+  const std::string N = std::to_string(sc.dataset);
+  const double t0 = sc.start_time;
+
+  SimSummary sum;
+  progress("motion", 0, 1);
+  const TrueMotion motion = make_motion(sc);
+  sum.duration = motion.duration();
+  path_summary(sc, motion, sum);
+
+  progress("floor texture", 0, 1);
+  const FloorTexture floor = make_floor_texture(sc.world);
+  const Scene scene(sc.world, &floor);
+
+  progress("encoders", 0, 1);
+  const EncoderData enc = simulate_encoders(motion, sc.encoders, sc.robot, sc.seed);
+  const ImuData imu = simulate_imu(motion, sc.imu, sc.seed);
+  sum.encoders = enc.t.size();
+  sum.imu = imu.t.size();
+  if (enc.t.size() < 2 || imu.t.size() < 2) io::fail(sc.ini_path, "[motion]: the run is too short to hold sensor data");
+  const bool carmen = sc.output.format == OutputOptions::Format::Carmen;
+  if (!carmen) write_encoder_and_imu_npz(out, N, t0, enc, imu);
+
+  progress("lidar", 0, 1);
+  const LidarData lidar = simulate_lidar(scene, motion, sc.lidar, sc.robot, sc.seed);
+  sum.scans = lidar.t.size();
+  if (carmen) {
+    progress("carmen log", 0, 1);
+    write_carmen_log((out / "log.clf.gz").string(), sc, enc, imu, lidar);
+  } else {
+    write_hokuyo_npz(out, N, t0, sc.lidar, lidar);
+  }
+
+  // Kinect: disparity and RGB on their own clocks, each frame rendered at its own true pose.
+  std::vector<double> td, tr;
+  if (sc.kinect.enabled) kinect_stamps(sc, motion, td, tr);
+  sum.disparity = td.size();
+  sum.rgb = tr.size();
+  const fs::path ddir = out / "dataRGBD" / ("Disparity" + N), rdir = out / "dataRGBD" / ("RGB" + N);
+  if (sc.kinect.enabled) render_kinect_frames(sc, motion, scene, td, tr, ddir, rdir, progress);
+  remove_stale(ddir, "disparity" + N, td.size());
+  remove_stale(rdir, "rgb" + N, tr.size());
+  // Kinect<N>.npz needs at least one stamp per stream to load; an empty run keeps the key with no samples.
+  if (!carmen)
+    io::write_npz((out / ("Kinect" + N + ".npz")).string(),
+                  {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
+                   {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
+                  true);
+
+  // Ground truth.
+  progress("ground truth", 0, 1);
+  write_ground_truth(sc, motion, floor, gt, {&enc.t, &imu.t, &lidar.t, &td, &tr});
+  io::write_json_file((gt / "world.json").string(), world_json(sc, sum, enc, imu, motion.jumps()));
   return sum;
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +11,7 @@
 #include "slam/io/ece276a.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
+#include "slam/io/json_file.hpp"
 #include "slam/io/npz.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/parallel/parallel.hpp"
@@ -139,7 +142,7 @@ TEST(Simulator, SameSeedSameBytesAnyThreadCountOtherSeedOtherNoise) {
   EXPECT_GT(files, 15u);
   for (const char* f : {"Hokuyo7.npz", "Encoders7.npz", "Imu7.npz"})
     EXPECT_FALSE(read_all(fs::path(a) / f) == read_all(fs::path(c) / f)) << f << " ignores --seed";
-  EXPECT_NE(read_all(fs::path(c) / "ground_truth/world.json").find("\"seed\": 12345"), std::string::npos);
+  EXPECT_EQ(io::Json::parse(read_all(fs::path(c) / "ground_truth/world.json"))["seed"], 12345);
 }
 
 // Back-projecting a rendered frame with the true pose puts floor pixels on
@@ -281,8 +284,9 @@ teleport = 1 1.5 2.0 -90
   EXPECT_LT(std::abs(r1 - r0) + std::abs(l1 - l0), 1e-3);
   // world.json lists it at its absolute stamp.
   simulate(sc, dir + "/out", {});
-  const std::string world = read_all(dir + "/out/ground_truth/world.json");
-  EXPECT_NE(world.find("\"teleports\": [{\"stamp\": "), std::string::npos) << world;
+  const auto world = io::Json::parse(read_all(dir + "/out/ground_truth/world.json"));
+  ASSERT_EQ(world["teleports"].size(), 1u) << world;
+  EXPECT_NEAR(world["teleports"][0]["stamp"].get<double>(), sc.start_time + j.t, 1e-9) << world;
   // A waypoint index beyond the route is an error.
   test::write_file(dir + "/bad.ini", test_worlds::room(motion.substr(0, motion.find("teleport")) + "teleport = 9 1 1 0\n"));
   EXPECT_THROW(load_scenario(dir + "/bad.ini"), io::InputError);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "slam/io/json_file.hpp"
 #include "slam/io/tum.hpp"
 
 namespace slam::eval {
@@ -174,7 +175,7 @@ struct Report {
 };
 /// Human-readable multi-line summary.
 std::string format_summary(const Report& r);
-/// JSON document (keys documented in main.cpp).
-std::string to_json(const Report& r);
+/// JSON document (keys documented in main.cpp); write it with io::write_json_file.
+io::Json to_json(const Report& r);
 
 }  // namespace slam::eval
