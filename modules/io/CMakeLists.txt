@@ -2,6 +2,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(SQLite3 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# libdeflate decodes the RGB-D frames' PNGs (png_decoder.cpp): several times faster than zlib.
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+find_library(LIBDEFLATE_LIBRARY deflate REQUIRED)
 # ROS 1 bag storage from Debian, without find_package(rosbag_storage) (it pulls
 # in ament's CMake and Python): its headers, and those of the libraries its
 # headers include (Debian nests them one folder deeper), and its libraries.
@@ -21,6 +24,7 @@ add_library(slam_io
   src/log_checks.cpp
   src/ece276a.cpp
   src/images.cpp
+  src/png_decoder.cpp
   src/tum.cpp
   src/map_image.cpp
   src/carmen.cpp
@@ -39,8 +43,8 @@ target_include_directories(slam_io PUBLIC include)
 target_link_libraries(slam_io
   PUBLIC mrpt::obs mrpt::poses nlohmann_json::nlohmann_json
   PRIVATE mrpt::maps PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc
-          SQLite::SQLite3 fastcdr ${ROS1_LIBRARIES})
-target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS})
+          SQLite::SQLite3 fastcdr ${ROS1_LIBRARIES} ${LIBDEFLATE_LIBRARY})
+target_include_directories(slam_io SYSTEM PRIVATE ${ROS1_INCLUDE_DIRS} ${LIBDEFLATE_INCLUDE_DIR})
 slam_warnings(slam_io)
 
 slam_test(io_npy_test SOURCES src/npy_test.cpp src/npz_test.cpp LIBS slam::io PkgConfig::LIBZIP)
@@ -52,5 +56,5 @@ slam_test(io_rawlog_test SOURCES src/rawlog_test.cpp LIBS slam::io)
 slam_test(io_occupancy_grid_test SOURCES src/occupancy_grid_test.cpp src/format_detect_test.cpp LIBS slam::io mrpt::maps ZLIB::ZLIB)
 slam_test(io_atomic_file_test SOURCES src/atomic_file_test.cpp src/json_file_test.cpp LIBS slam::io ZLIB::ZLIB)
 slam_test(io_log_checks_test SOURCES src/log_checks_test.cpp LIBS slam::io)
-slam_test(io_images_test SOURCES src/images_test.cpp LIBS slam::io)
+slam_test(io_images_test SOURCES src/images_test.cpp src/png_decoder_test.cpp LIBS slam::io)
 slam_test(io_rosbag_test SOURCES src/rosbag_test.cpp src/ros_messages_test.cpp LIBS slam::io)

@@ -25,7 +25,6 @@ set(ROS1_INCLUDE_DIRS /usr/include/pluginlib /usr/include/class_loader /usr/incl
 set(ROS1_LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader)
 
 set(IO ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/io)
-set(TEXTURE ${CMAKE_CURRENT_SOURCE_DIR}/../../modules/texture)
 add_compile_options(-Wall -Wextra)
 set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 set(IO_LIBS mrpt::obs mrpt::poses mrpt::io PkgConfig::LIBZIP ZLIB::ZLIB opencv_core opencv_imgcodecs opencv_imgproc)
@@ -41,9 +40,9 @@ add_library(fuzz_io STATIC
   ${IO}/src/carmen.cpp
   ${IO}/src/images.cpp
   ${IO}/src/ros_messages.cpp
-  ${TEXTURE}/src/fast_png.cpp
+  ${IO}/src/png_decoder.cpp
 )
-target_include_directories(fuzz_io PUBLIC ${IO}/include ${TEXTURE}/include)
+target_include_directories(fuzz_io PUBLIC ${IO}/include)
 target_link_libraries(fuzz_io PUBLIC ${IO_LIBS} PkgConfig::LIBDEFLATE fastcdr)
 target_compile_options(fuzz_io PUBLIC ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_io PUBLIC ${SANITIZE})

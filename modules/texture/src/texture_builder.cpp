@@ -9,7 +9,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/parallel/parallel.hpp"
-#include "slam/texture/fast_png.hpp"
+#include "slam/io/png_decoder.hpp"
 
 namespace slam::texture {
 namespace {
@@ -65,12 +65,12 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
   // Per-thread images: their buffers are reused from frame to frame.
   thread_local io::DepthImage16 disparity;
   thread_local io::ColorImage rgb;
-  read_depth_frame(job.disparity_path, disparity);
+  io::read_depth_frame(job.disparity_path, disparity);
   if (disparity.width != o.kinect.width || disparity.height != o.kinect.height)
     io::fail(job.disparity_path, "disparity image is " + std::to_string(disparity.width) + "x" +
                                      std::to_string(disparity.height) + ", expected " +
                                      std::to_string(o.kinect.width) + "x" + std::to_string(o.kinect.height));
-  read_color_frame(job.rgb_path, rgb);
+  io::read_color_frame(job.rgb_path, rgb);
   FrameResult r;
   thread_local std::vector<ColorPoint> body, floor;
   body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud, o.rgb_motion_compensation ? &job.rgb_motion : nullptr);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "slam/io/error.hpp"
+#include "slam/io/png_decoder.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "synthetic_floor.hpp"
 #include "test_support.hpp"
@@ -21,6 +22,23 @@ io::GeoRef area() {
   g.width = 140;   // x to 5 m
   g.height = 120;  // y to 3 m
   return g;
+}
+
+// The frames the builder reads: the fast decoder gives exactly the pixels written.
+TEST(FrameDecoding, RenderedFrameDecodesExactly) {
+  const KinectModel k;
+  const auto f = test::render_floor(k, mrpt::poses::CPose3D(1.0, 2.0, 0.0, 0.7, 0.0, 0.0), test::tile_colour);
+  const auto dir = slam::test::temp_dir("texture_frames");
+  const auto dp = dir + "/frame_d.png", cp = dir + "/frame_c.png";
+  io::write_depth_png(dp, f.disparity);
+  io::write_color_png(cp, f.rgb);
+  io::DepthImage16 d;
+  io::ColorImage c;
+  ASSERT_TRUE(io::fast_read_depth_png(dp, d));
+  ASSERT_TRUE(io::fast_read_color_png(cp, c));
+  EXPECT_EQ(d.pixels, f.disparity.pixels);
+  EXPECT_EQ(c.rgb, f.rgb.rgb);
+  std::filesystem::remove_all(dir);
 }
 
 // Frames along a short path, written as PNGs like a recorded run.

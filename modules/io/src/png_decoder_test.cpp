@@ -1,4 +1,4 @@
-#include "slam/texture/fast_png.hpp"
+#include "slam/io/png_decoder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,15 +9,14 @@
 #include <unistd.h>
 
 #include "slam/io/error.hpp"
-#include "synthetic_floor.hpp"
 
-namespace slam::texture {
+namespace slam::io {
 namespace {
 
 // One scratch folder per test process, removed when the tests end.
 struct ScratchDir {
   std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("fast_png_test_" + std::to_string(::getpid()));
+      std::filesystem::temp_directory_path() / ("png_decoder_test_" + std::to_string(::getpid()));
   ~ScratchDir() {
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
@@ -64,7 +63,7 @@ io::ColorImage test_color(int w, int h) {
   return c;
 }
 
-TEST(FastPng, DepthMatchesOpenCvReader) {
+TEST(PngDecoder, DepthMatchesOpenCvReader) {
   const auto path = temp_file("depth.png");
   const auto src = test_depth(161, 97);
   io::write_depth_png(path, src);
@@ -77,7 +76,7 @@ TEST(FastPng, DepthMatchesOpenCvReader) {
   EXPECT_EQ(fast.pixels, src.pixels);
 }
 
-TEST(FastPng, ColorMatchesOpenCvReader) {
+TEST(PngDecoder, ColorMatchesOpenCvReader) {
   const auto path = temp_file("color.png");
   const auto src = test_color(203, 64);
   io::write_color_png(path, src);
@@ -90,21 +89,7 @@ TEST(FastPng, ColorMatchesOpenCvReader) {
   EXPECT_EQ(fast.rgb, src.rgb);
 }
 
-TEST(FastPng, RenderedFrameMatchesOpenCvReader) {
-  const KinectModel k;
-  const auto f = test::render_floor(k, mrpt::poses::CPose3D(1.0, 2.0, 0.0, 0.7, 0.0, 0.0), test::tile_colour);
-  const auto dp = temp_file("frame_d.png"), cp = temp_file("frame_c.png");
-  io::write_depth_png(dp, f.disparity);
-  io::write_color_png(cp, f.rgb);
-  io::DepthImage16 d;
-  io::ColorImage c;
-  ASSERT_TRUE(fast_read_depth_png(dp, d));
-  ASSERT_TRUE(fast_read_color_png(cp, c));
-  EXPECT_EQ(d.pixels, f.disparity.pixels);
-  EXPECT_EQ(c.rgb, f.rgb.rgb);
-}
-
-TEST(FastPng, OtherFormatsFallBackToOpenCv) {
+TEST(PngDecoder, OtherFormatsFallBackToOpenCv) {
   const auto src = test_color(50, 40);
   const std::vector<std::uint8_t> alpha(50 * 40, 200);
   const auto rgba = temp_file("rgba.png");
@@ -125,7 +110,7 @@ TEST(FastPng, OtherFormatsFallBackToOpenCv) {
   EXPECT_FALSE(fast_read_color_png(depth, c));
 }
 
-TEST(FastPng, CorruptFilesAreRejected) {
+TEST(PngDecoder, CorruptFilesAreRejected) {
   const auto path = temp_file("corrupt.png");
   io::write_depth_png(path, test_depth(64, 64));
   std::vector<char> bytes;
@@ -145,7 +130,7 @@ TEST(FastPng, CorruptFilesAreRejected) {
   EXPECT_THROW(read_depth_frame(temp_file("missing.png"), d), std::exception);
 }
 
-TEST(FastPng, ADirectoryNamedLikeAFrameIsAnErrorNotABadAlloc) {
+TEST(PngDecoder, ADirectoryNamedLikeAFrameIsAnErrorNotABadAlloc) {
   const auto dir = temp_file("frame_dir.png");
   std::filesystem::create_directories(dir);
   io::DepthImage16 d;
@@ -161,4 +146,4 @@ TEST(FastPng, ADirectoryNamedLikeAFrameIsAnErrorNotABadAlloc) {
 }
 
 }  // namespace
-}  // namespace slam::texture
+}  // namespace slam::io

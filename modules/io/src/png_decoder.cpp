@@ -1,4 +1,4 @@
-#include "slam/texture/fast_png.hpp"
+#include "slam/io/png_decoder.hpp"
 
 #include <libdeflate.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 
 #include "slam/io/error.hpp"
 
-namespace slam::texture {
+namespace slam::io {
 namespace {
 
 struct Buffers {
@@ -184,4 +184,4 @@ void read_color_frame(const std::string& path, io::ColorImage& out) {
   if (!fast_read_color_png(path, out)) out = io::read_color_png(path);
 }
 
-}  // namespace slam::texture
+}  // namespace slam::io
