@@ -1,13 +1,3 @@
-# The Kinect camera model is its own small target: the simulator renders with
-# it and the texture pipeline back-projects with it, without pulling in PCL.
-add_library(slam_kinect src/kinect_model.cpp)
-add_library(slam::kinect ALIAS slam_kinect)
-target_include_directories(slam_kinect PUBLIC include)
-target_link_libraries(slam_kinect PUBLIC mrpt::poses)
-slam_warnings(slam_kinect)
-
-slam_test(kinect_model_test SOURCES src/kinect_model_test.cpp LIBS slam::kinect)
-
 # Floor texture map, point clouds and octrees from RGB-D frames. PCL and
 # OctoMap stay private: only floor_filter.cpp and cloud_export.cpp include
 # PCL headers (slow to compile), only octomap_export.cpp includes OctoMap.

@@ -9,7 +9,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 #include "test_support.hpp"
 
 namespace slam::pipeline {
@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 // nominal pose: enough to check the stage end to end (the texture module's
 // own tests check the geometry and colours in detail).
 io::SensorLog synthetic_log(const std::string& dir, int n) {
-  const texture::KinectModel k;
+  const kinect::KinectModel k;
   io::SensorLog log;
   log.source = dir;
   const auto cam = k.optical_in_body();
@@ -41,7 +41,7 @@ io::SensorLog synthetic_log(const std::string& dir, int n) {
         const double depth = -cam.z() / dz;
         if (depth > 4.0) continue;
         d.pixels[static_cast<std::size_t>(j) * k.width + i] =
-            static_cast<std::uint16_t>(std::round(texture::KinectModel::disparity_of_depth(depth)));
+            static_cast<std::uint16_t>(std::round(kinect::KinectModel::disparity_of_depth(depth)));
       }
     io::RgbdFrame fr;
     fr.t = 100.0 + f;

@@ -46,7 +46,7 @@ TEST(Exports, PcdRoundTripKeepsPointsAndColours) {
 
 TEST(Exports, RunExportsLoadBack) {
   const auto dir = slam::test::temp_dir("texture_export");
-  const KinectModel k;
+  const kinect::KinectModel k;
   std::vector<FrameJob> jobs;
   for (int f = 0; f < 3; ++f) {
     FrameJob j;

@@ -8,7 +8,7 @@ namespace slam::texture {
 namespace {
 
 std::vector<ColorPoint> floor_with_box(const mrpt::poses::CPose3D& true_pose) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   auto pts = body_cloud(test::render_floor(k, true_pose, test::tile_colour).disparity,
                         test::render_floor(k, true_pose, test::tile_colour).rgb, k, CloudOptions{});
   // A box face 1.5 m ahead (clutter the floor fit must ignore).

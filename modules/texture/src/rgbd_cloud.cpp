@@ -18,14 +18,14 @@ void CloudStats::add(const CloudStats& o) {
 }
 
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
-                                   const KinectModel& k, const CloudOptions& o, CloudStats* stats,
+                                   const kinect::KinectModel& k, const CloudOptions& o, CloudStats* stats,
                                    const mrpt::poses::CPose3D* rgb_motion) {
   std::vector<ColorPoint> out;
   body_cloud(disparity, rgb, k, o, out, stats, rgb_motion);
   return out;
 }
 
-void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& k,
+void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const kinect::KinectModel& k,
                 const CloudOptions& o, std::vector<ColorPoint>& out, CloudStats* stats,
                 const mrpt::poses::CPose3D* rgb_motion) {
   if (disparity.width != k.width || disparity.height != k.height)
@@ -47,7 +47,7 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
     mt[0] = m.x(), mt[1] = m.y(), mt[2] = m.z();
   }
 
-  // Per-pixel constants: the same expressions as KinectModel's, evaluated once.
+  // Per-pixel constants: the same expressions as kinect::KinectModel's, evaluated once.
   // Disparities are 11-bit; larger values (none in Kinect data) take the slow path.
   struct DisparityEntry {
     double dd, depth;
@@ -55,7 +55,7 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
   static const std::vector<DisparityEntry> by_disparity = [] {
     std::vector<DisparityEntry> t(2048);
     for (std::size_t d = 0; d < t.size(); ++d) {
-      t[d].dd = KinectModel::dd_of_disparity(static_cast<double>(d));
+      t[d].dd = kinect::KinectModel::dd_of_disparity(static_cast<double>(d));
       t[d].depth = 1.03 / t[d].dd;
     }
     return t;
@@ -68,7 +68,7 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
   out.clear();
   out.reserve(static_cast<std::size_t>(k.width / stride + 1) * (k.height / stride + 1));
   for (int j = 0; j < k.height; j += stride) {
-    const double row_rgb = KinectModel::rgb_row(j);
+    const double row_rgb = kinect::KinectModel::rgb_row(j);
     const long jr = std::lround(row_rgb);
     const double row_factor = (j - k.cy) / k.fy;
     const std::uint16_t* drow = &disparity.pixels[static_cast<std::size_t>(j) * disparity.width];
@@ -80,7 +80,7 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
         dd = by_disparity[d].dd;
         depth = by_disparity[d].depth;
       } else {
-        dd = KinectModel::dd_of_disparity(d);
+        dd = kinect::KinectModel::dd_of_disparity(d);
         depth = 1.03 / dd;
       }
       if (!(dd > 0) || !std::isfinite(depth)) {
@@ -102,10 +102,10 @@ void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, co
           ++s.outside_rgb;
           continue;
         }
-        ir = std::lround(KinectModel::rgb_col(k.fx * qx / qz + k.cx, 1.03 / qz));
-        jc = std::lround(KinectModel::rgb_row(k.fy * qy / qz + k.cy));
+        ir = std::lround(kinect::KinectModel::rgb_col(k.fx * qx / qz + k.cx, 1.03 / qz));
+        jc = std::lround(kinect::KinectModel::rgb_row(k.fy * qy / qz + k.cy));
       } else {
-        ir = std::lround(KinectModel::rgb_col(i, dd));
+        ir = std::lround(kinect::KinectModel::rgb_col(i, dd));
       }
       if (ir < 0 || jc < 0 || ir >= rgb.width || jc >= rgb.height) {
         ++s.outside_rgb;

@@ -8,7 +8,7 @@ namespace slam::texture {
 namespace {
 
 TEST(RgbdCloud, FlatFloorBackProjectsToZeroHeight) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   const mrpt::poses::CPose3D robot(1.0, 2.0, 0.0, 0.7, 0.0, 0.0);
   const auto f = test::render_floor(k, robot, test::tile_colour);
   CloudOptions o;
@@ -33,7 +33,7 @@ TEST(RgbdCloud, FlatFloorBackProjectsToZeroHeight) {
 }
 
 TEST(RgbdCloud, StrideAndRangeLimitTheWork) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   const auto f = test::render_floor(k, mrpt::poses::CPose3D(), test::tile_colour);
   CloudOptions o;
   o.stride = 4;
@@ -49,7 +49,7 @@ TEST(RgbdCloud, StrideAndRangeLimitTheWork) {
 // registered as if at rest, many points take a neighbour tile's colour; moved into the
 // camera as it stood at the RGB stamp, they take their own.
 TEST(RgbdCloud, RgbMotionCompensationUndoesTheMotionBetweenStamps) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   const mrpt::poses::CPose3D at_disparity(1.0, 2.0, 0.0, 0.7, 0.0, 0.0);
   const mrpt::poses::CPose3D motion(0.02, 0.0, 0.0, 1.5 * M_PI / 180.0, 0.0, 0.0);
   const auto d = test::render_floor(k, at_disparity, test::tile_colour);
@@ -93,7 +93,7 @@ TEST(RgbdCloud, RejectsWrongImageSize) {
   d.height = 10;
   d.pixels.assign(100, 500);
   io::ColorImage c;
-  EXPECT_THROW(body_cloud(d, c, KinectModel{}, CloudOptions{}), std::invalid_argument);
+  EXPECT_THROW(body_cloud(d, c, kinect::KinectModel{}, CloudOptions{}), std::invalid_argument);
 }
 
 }  // namespace

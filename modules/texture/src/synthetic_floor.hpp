@@ -7,7 +7,7 @@
 #include <functional>
 
 #include "slam/io/images.hpp"
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 
 namespace slam::texture::test {
 
@@ -29,7 +29,7 @@ inline Rgb tile_colour(double x, double y) {
 /// The floor z = 0 (world) seen by `k` on a robot whose body is at `body_in_world`.
 /// Pixels that miss the floor, or see it farther than `max_depth`, get the
 /// Kinect's "no reading" disparity 2047. RGB pixels no depth pixel maps to stay magenta.
-inline SyntheticFrame render_floor(const KinectModel& k, const mrpt::poses::CPose3D& body_in_world,
+inline SyntheticFrame render_floor(const kinect::KinectModel& k, const mrpt::poses::CPose3D& body_in_world,
                                    const FloorColour& colour, double max_depth = 6.0) {
   SyntheticFrame f;
   f.disparity.width = f.rgb.width = k.width;
@@ -50,13 +50,13 @@ inline SyntheticFrame render_floor(const KinectModel& k, const mrpt::poses::CPos
       if (dz >= -1e-9) continue;
       const double depth = -cam.z() / dz;
       if (depth > max_depth) continue;
-      const double d = std::round(KinectModel::disparity_of_depth(depth));
+      const double d = std::round(kinect::KinectModel::disparity_of_depth(depth));
       if (d < 0 || d > 2046) continue;
       f.disparity.pixels[static_cast<std::size_t>(j) * k.width + i] = static_cast<std::uint16_t>(d);
       const double x = cam.x() + depth * (rot(0, 0) * ox + rot(0, 1) * oy + rot(0, 2));
       const double y = cam.y() + depth * (rot(1, 0) * ox + rot(1, 1) * oy + rot(1, 2));
-      const long ir = std::lround(KinectModel::rgb_col(i, KinectModel::dd_of_disparity(d)));
-      const long jr = std::lround(KinectModel::rgb_row(j));
+      const long ir = std::lround(kinect::KinectModel::rgb_col(i, kinect::KinectModel::dd_of_disparity(d)));
+      const long jr = std::lround(kinect::KinectModel::rgb_row(j));
       if (ir < 0 || jr < 0 || ir >= k.width || jr >= k.height) continue;
       const Rgb c = colour(x, y);
       auto* px = &f.rgb.rgb[(static_cast<std::size_t>(jr) * k.width + ir) * 3];

@@ -26,7 +26,7 @@ io::GeoRef area() {
 
 // The frames the builder reads: the fast decoder gives exactly the pixels written.
 TEST(FrameDecoding, RenderedFrameDecodesExactly) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   const auto f = test::render_floor(k, mrpt::poses::CPose3D(1.0, 2.0, 0.0, 0.7, 0.0, 0.0), test::tile_colour);
   const auto dir = slam::test::temp_dir("texture_frames");
   const auto dp = dir + "/frame_d.png", cp = dir + "/frame_c.png";
@@ -43,7 +43,7 @@ TEST(FrameDecoding, RenderedFrameDecodesExactly) {
 
 // Frames along a short path, written as PNGs like a recorded run.
 std::vector<FrameJob> write_run(const std::string& dir, int n) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   std::vector<FrameJob> jobs;
   for (int f = 0; f < n; ++f) {
     FrameJob j;

@@ -10,22 +10,22 @@
 namespace slam::sim {
 namespace {
 
-using texture::KinectModel;
+using kinect::KinectModel;
 
 /// Disparity of a depth as written to the PNG (without noise).
-double rounded_disparity(double depth) { return std::round(KinectModel::disparity_of_depth(depth)); }
+double rounded_disparity(double depth) { return std::round(kinect::KinectModel::disparity_of_depth(depth)); }
 
-V3 pixel_ray(const KinectModel& k, const Rigid& cam, double i, double j) {
+V3 pixel_ray(const kinect::KinectModel& k, const Rigid& cam, double i, double j) {
   return cam.rotate({(i - k.cx) / k.fx, (j - k.cy) / k.fy, 1.0});
 }
 
 }  // namespace
 
-mrpt::poses::CPose3D optical_pose(const mrpt::poses::CPose3D& body, const KinectModel& k) {
+mrpt::poses::CPose3D optical_pose(const mrpt::poses::CPose3D& body, const kinect::KinectModel& k) {
   return body + k.optical_in_body();
 }
 
-io::DepthImage16 render_disparity(const Scene& scene, const KinectModel& k, const mrpt::poses::CPose3D& body,
+io::DepthImage16 render_disparity(const Scene& scene, const kinect::KinectModel& k, const mrpt::poses::CPose3D& body,
                                   const KinectOptions& o, std::mt19937_64& rng) {
   std::normal_distribution<double> N(0, 1);
   const Rigid cam = to_rigid(optical_pose(body, k));
@@ -38,7 +38,7 @@ io::DepthImage16 render_disparity(const Scene& scene, const KinectModel& k, cons
       const double noise = o.disparity_noise > 0 ? N(rng) : 0.0;  // drawn for every pixel whatever it hits
       const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), o.max_depth);
       if (!hit || hit.t < o.min_depth) continue;
-      const double d = std::round(KinectModel::disparity_of_depth(hit.t) + o.disparity_noise * noise);
+      const double d = std::round(kinect::KinectModel::disparity_of_depth(hit.t) + o.disparity_noise * noise);
       if (d < 0 || d >= kInvalidDisparity) continue;
       img.pixels[static_cast<std::size_t>(j) * k.width + i] = static_cast<std::uint16_t>(d);
     }
@@ -46,7 +46,7 @@ io::DepthImage16 render_disparity(const Scene& scene, const KinectModel& k, cons
   return img;
 }
 
-io::ColorImage render_rgb(const Scene& scene, const KinectModel& k, const mrpt::poses::CPose3D& body,
+io::ColorImage render_rgb(const Scene& scene, const kinect::KinectModel& k, const mrpt::poses::CPose3D& body,
                           const KinectOptions& o) {
   const Rigid cam = to_rigid(optical_pose(body, k));
   const int w = k.width, h = k.height;
@@ -66,17 +66,17 @@ io::ColorImage render_rgb(const Scene& scene, const KinectModel& k, const mrpt::
   // 1. Splat each depth ray to its registered pixel. Valid depths use the dd
   //    of the rounded disparity, exactly what a consumer computes from the PNG.
   for (int j = 0; j < h; ++j) {
-    const int r = static_cast<int>(std::lround(KinectModel::rgb_row(j)));
+    const int r = static_cast<int>(std::lround(kinect::KinectModel::rgb_row(j)));
     if (r < 0 || r >= h) continue;
     for (int i = 0; i < w; ++i) {
       const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), far);
       const double depth = hit ? hit.t : std::numeric_limits<double>::infinity();
       double dd = 0;  // infinitely far
       if (hit && hit.t >= o.min_depth && hit.t <= o.max_depth)
-        dd = KinectModel::dd_of_disparity(rounded_disparity(hit.t));
+        dd = kinect::KinectModel::dd_of_disparity(rounded_disparity(hit.t));
       else if (hit)
         dd = 1.03 / hit.t;
-      const int c = static_cast<int>(std::lround(KinectModel::rgb_col(i, dd)));
+      const int c = static_cast<int>(std::lround(kinect::KinectModel::rgb_col(i, dd)));
       if (c < 0 || c >= w) continue;
       const std::size_t px = static_cast<std::size_t>(r) * w + c;
       if (depth < zbuf[px] || !filled[px]) {  // nearest wins

@@ -166,7 +166,7 @@ TEST(Simulator, BackProjectedFloorLiesFlatWithTrueColours) {
   for (int j = 0; j < k.height; j += 2) {
     for (int i = 0; i < k.width; i += 2) {
       const double d = disp.at(i, j);
-      const double depth = texture::KinectModel::depth_of_disparity(d);
+      const double depth = kinect::KinectModel::depth_of_disparity(d);
       if (!(depth > 0) || d == kInvalidDisparity) continue;
       const auto p = k.back_project(i, j, depth);
       double x, y, z;
@@ -178,9 +178,9 @@ TEST(Simulator, BackProjectedFloorLiesFlatWithTrueColours) {
       ++floor_px;
       sum_abs_z += std::abs(z);
       // The consumer's lookup: registered pixel, rounded to nearest.
-      const double dd = texture::KinectModel::dd_of_disparity(d);
-      const int c = static_cast<int>(std::lround(texture::KinectModel::rgb_col(i, dd)));
-      const int r = static_cast<int>(std::lround(texture::KinectModel::rgb_row(j)));
+      const double dd = kinect::KinectModel::dd_of_disparity(d);
+      const int c = static_cast<int>(std::lround(kinect::KinectModel::rgb_col(i, dd)));
+      const int r = static_cast<int>(std::lround(kinect::KinectModel::rgb_row(j)));
       ASSERT_TRUE(c >= 0 && c < 640 && r >= 0 && r < 480);
       const std::uint8_t* px = rgb.at(c, r);
       const Rgb truth = tex.at(cam.x() + hit.t * ray.x, cam.y() + hit.t * ray.y);

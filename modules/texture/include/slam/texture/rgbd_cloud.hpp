@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "slam/io/images.hpp"
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 
 namespace slam::texture {
 
@@ -49,10 +49,10 @@ struct CloudStats {
 /// stamp, in the body frame at the disparity stamp) each point is first moved
 /// into the depth camera as it stood at the RGB stamp, then registered.
 std::vector<ColorPoint> body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb,
-                                   const KinectModel& kinect, const CloudOptions& options,
+                                   const kinect::KinectModel& kinect, const CloudOptions& options,
                                    CloudStats* stats = nullptr, const mrpt::poses::CPose3D* rgb_motion = nullptr);
 /// The same into `out` (cleared first), so that a caller can reuse its buffer.
-void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const KinectModel& kinect,
+void body_cloud(const io::DepthImage16& disparity, const io::ColorImage& rgb, const kinect::KinectModel& kinect,
                 const CloudOptions& options, std::vector<ColorPoint>& out, CloudStats* stats = nullptr,
                 const mrpt::poses::CPose3D* rgb_motion = nullptr);
 

@@ -13,7 +13,7 @@
 #include "slam/texture/cloud_export.hpp"
 #include "slam/texture/floor_filter.hpp"
 #include "slam/texture/frame_jobs.hpp"
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 #include "slam/texture/octomap_export.hpp"
 #include "slam/texture/rgbd_cloud.hpp"
 #include "slam/texture/texture_map.hpp"
@@ -21,7 +21,7 @@
 namespace slam::texture {
 
 struct TextureOptions {
-  KinectModel kinect;
+  kinect::KinectModel kinect;
   CloudOptions cloud;
   FloorOptions floor;
   bool weight_by_distance = true;

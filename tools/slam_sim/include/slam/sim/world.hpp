@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "slam/sim/geometry.hpp"
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 
 namespace slam::sim {
 
@@ -81,7 +81,7 @@ struct RobotOptions {
   double track_width = 0.476;  ///< slam::odometry::OdometryOptions default
   double wheelbase = 0.32;     ///< front to rear axle; sets pitch on ramps
   double lidar_x = 0.30, lidar_y = 0.0, lidar_z = 0.51;
-  texture::KinectModel kinect;  ///< intrinsics and extrinsics (defaults: published ones)
+  kinect::KinectModel kinect;  ///< intrinsics and extrinsics (defaults: published ones)
 };
 
 /// A kidnapping: on reaching waypoint `waypoint` (1 = the first one after

@@ -2,7 +2,7 @@
 #include <mrpt/math/TPoint3D.h>
 #include <mrpt/poses/CPose3D.h>
 
-namespace slam::texture {
+namespace slam::kinect {
 
 /// The course Kinect: published depth formula, RGB registration, pinhole
 /// intrinsics of the depth camera and its mounting on the robot body.
@@ -42,4 +42,4 @@ struct KinectModel {
   mrpt::poses::CPose3D optical_in_body() const;
 };
 
-}  // namespace slam::texture
+}  // namespace slam::kinect

@@ -1,8 +1,8 @@
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 
 #include <gtest/gtest.h>
 
-using slam::texture::KinectModel;
+using slam::kinect::KinectModel;
 
 TEST(KinectModel, DisparityDepthRoundTrip) {
   for (double depth : {0.6, 1.0, 2.5, 5.0}) {

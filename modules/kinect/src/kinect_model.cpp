@@ -1,8 +1,8 @@
-#include "slam/texture/kinect_model.hpp"
+#include "slam/kinect/kinect_model.hpp"
 
 #include <mrpt/math/CMatrixFixed.h>
 
-namespace slam::texture {
+namespace slam::kinect {
 
 mrpt::poses::CPose3D KinectModel::optical_in_body() const {
   const mrpt::poses::CPose3D camera(x, y, z, yaw, pitch, roll);
@@ -17,4 +17,4 @@ mrpt::poses::CPose3D KinectModel::optical_in_body() const {
   return camera + optical;
 }
 
-}  // namespace slam::texture
+}  // namespace slam::kinect
