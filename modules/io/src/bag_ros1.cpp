@@ -205,53 +205,19 @@ class RecordWalk {
     if (index_pos == 0) return;  // unindexed: rosbag_storage says so, with the remedy
     const std::uint64_t conn_count = u32(bag, "conn_count", pos), chunk_count = u32(bag, "chunk_count", pos);
     pos = next_;
-    std::set<std::uint64_t> chunk_starts;
-    std::uint64_t connections = 0, chunk_infos = 0, chunk_size = 0;
-    std::set<std::uint64_t> chunk_records;  // record offsets inside the last uncompressed chunk
-    bool chunk_plain = false, index_seen = false;
+    Chunks chunk;
+    std::uint64_t connections = 0, chunk_infos = 0;
+    bool index_seen = false;
     while (pos < size_) {
       if (pos == index_pos) index_seen = true;
       Fields f = record(pos, size_, "a record");
       const std::uint64_t data = data_pos_, end = next_;
       switch (op(f, pos)) {
-        case kChunk: {
-          chunk_starts.insert(pos);
-          chunk_size = u32(f, "size", pos);
-          const std::string compression = text(f, "compression", pos);
-          const std::uint64_t stored = end - data;
-          chunk_plain = compression == "none";
-          if (chunk_plain && chunk_size != stored)
-            corrupt(pos, "an uncompressed chunk declares " + std::to_string(chunk_size) + " bytes and holds " +
-                             std::to_string(stored));
-          if (!chunk_plain && chunk_size > std::max(kChunkSizeFloor, kMaxChunkRatio * stored))
-            corrupt(pos, "a " + compression + " chunk of " + std::to_string(stored) + " bytes declares " +
-                             std::to_string(chunk_size) + " bytes uncompressed");
-          chunk_records.clear();
-          if (chunk_plain)
-            for (std::uint64_t inner = data; inner < end; inner = next_) {
-              chunk_records.insert(inner - data);
-              const Fields g = record(inner, end, "a record inside a chunk");
-              const std::uint8_t o = op(g, inner);
-              if (o != kMessage && o != kConnection) corrupt(inner, "a chunk holds a record of op " + std::to_string(o));
-            }
-          break;
-        }
-        case kIndexData: {
-          const std::uint64_t count = u32(f, "count", pos);
-          if (chunk_starts.empty()) corrupt(pos, "index data before any chunk");
-          if (end - data != 12 * count)
-            corrupt(pos, "index data for " + std::to_string(count) + " messages holds " + std::to_string(end - data) +
-                             " bytes");
-          for (std::uint64_t k = 0; k < count; ++k) {
-            const std::uint64_t offset = read_u32(data + 12 * k + 8);
-            const bool ok = chunk_plain ? chunk_records.count(offset) > 0 : offset + 8 <= chunk_size;
-            if (!ok) corrupt(pos, "index entry " + std::to_string(k) + " points outside its chunk's records");
-          }
-          break;
-        }
+        case kChunk: check_chunk(f, pos, data, end, chunk); break;
+        case kIndexData: check_index_data(f, pos, data, end, chunk); break;
         case kChunkInfo: {
           ++chunk_infos;
-          if (!chunk_starts.count(u64(f, "chunk_pos", pos))) corrupt(pos, "chunk info points at no chunk");
+          if (!chunk.starts.count(u64(f, "chunk_pos", pos))) corrupt(pos, "chunk info points at no chunk");
           if (end - data != 8 * std::uint64_t{u32(f, "count", pos)}) corrupt(pos, "chunk info of the wrong size");
           break;
         }
@@ -270,6 +236,49 @@ class RecordWalk {
 
  private:
   using Fields = std::map<std::string, std::string>;
+
+  /// What check() keeps of the chunks seen so far.
+  struct Chunks {
+    std::set<std::uint64_t> starts;
+    std::uint64_t size = 0;              // the last chunk's uncompressed size
+    std::set<std::uint64_t> records;     // record offsets inside the last uncompressed chunk
+    bool plain = false;                  // the last chunk is uncompressed
+  };
+
+  void check_chunk(const Fields& f, std::uint64_t pos, std::uint64_t data, std::uint64_t end, Chunks& c) {
+    c.starts.insert(pos);
+    c.size = u32(f, "size", pos);
+    const std::string compression = text(f, "compression", pos);
+    const std::uint64_t stored = end - data;
+    c.plain = compression == "none";
+    if (c.plain && c.size != stored)
+      corrupt(pos, "an uncompressed chunk declares " + std::to_string(c.size) + " bytes and holds " +
+                       std::to_string(stored));
+    if (!c.plain && c.size > std::max(kChunkSizeFloor, kMaxChunkRatio * stored))
+      corrupt(pos, "a " + compression + " chunk of " + std::to_string(stored) + " bytes declares " +
+                       std::to_string(c.size) + " bytes uncompressed");
+    c.records.clear();
+    if (!c.plain) return;
+    for (std::uint64_t inner = data; inner < end; inner = next_) {
+      c.records.insert(inner - data);
+      const Fields g = record(inner, end, "a record inside a chunk");
+      const std::uint8_t o = op(g, inner);
+      if (o != kMessage && o != kConnection) corrupt(inner, "a chunk holds a record of op " + std::to_string(o));
+    }
+  }
+
+  void check_index_data(const Fields& f, std::uint64_t pos, std::uint64_t data, std::uint64_t end, const Chunks& c) {
+    const std::uint64_t count = u32(f, "count", pos);
+    if (c.starts.empty()) corrupt(pos, "index data before any chunk");
+    if (end - data != 12 * count)
+      corrupt(pos, "index data for " + std::to_string(count) + " messages holds " + std::to_string(end - data) +
+                       " bytes");
+    for (std::uint64_t k = 0; k < count; ++k) {
+      const std::uint64_t offset = read_u32(data + 12 * k + 8);
+      const bool ok = c.plain ? c.records.count(offset) > 0 : offset + 8 <= c.size;
+      if (!ok) corrupt(pos, "index entry " + std::to_string(k) + " points outside its chunk's records");
+    }
+  }
 
   [[noreturn]] void corrupt(std::uint64_t pos, const std::string& what) const {
     fail(path_, "not a readable ROS 1 bag (truncated or corrupt?): record at byte " + std::to_string(pos) + ": " + what);

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "slam/io/error.hpp"
+#include "stamp_order.hpp"
 
 // Why not mrpt::obs::carmen_log_parse_line: it assumes 0.5 deg per beam (a
 // 90 deg aperture for 180 beams, where these logs span 180 deg), takes the
@@ -77,21 +78,7 @@ std::string fmt(double v) {
   return buf;
 }
 
-// Counts steps back in time, in file order.
-struct StampOrder {
-  bool any = false;
-  double last = 0;
-  std::size_t back = 0;
-  double max_back = 0;
-  void add(double t) {
-    if (any && t < last) {
-      ++back;
-      max_back = std::max(max_back, last - t);
-    }
-    any = true;
-    last = t;
-  }
-};
+using detail::StampOrder;
 
 class Parser {
  public:

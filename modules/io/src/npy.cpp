@@ -220,23 +220,51 @@ NpyArray NpyArray::from_int16(const std::vector<std::int16_t>& v, std::vector<st
 }
 NpyArray NpyArray::scalar(double v) { return make(DType::F64, std::vector<double>{v}, {}); }
 
-NpyArray parse_npy(const std::uint8_t* data, std::size_t size, const std::string& what) {
-  static const char magic[] = "\x93NUMPY";
-  if (size < 10 || std::memcmp(data, magic, 6) != 0) fail(what, "not a .npy array (bad magic)");
+namespace {
+
+/// The header's length field (format versions 1, 2 and 3); returns where the header starts.
+std::size_t header_length(const std::uint8_t* data, std::size_t size, const std::string& what, std::size_t& header_len) {
   const int major = data[6];
-  std::size_t header_len;
-  std::size_t offset;
   if (major == 1) {
     header_len = static_cast<std::size_t>(data[8]) | (static_cast<std::size_t>(data[9]) << 8);
-    offset = 10;
-  } else if (major == 2 || major == 3) {
+    return 10;
+  }
+  if (major == 2 || major == 3) {
     if (size < 12) fail(what, "truncated .npy header");
     header_len = static_cast<std::size_t>(data[8]) | (static_cast<std::size_t>(data[9]) << 8) |
                  (static_cast<std::size_t>(data[10]) << 16) | (static_cast<std::size_t>(data[11]) << 24);
-    offset = 12;
-  } else {
-    fail(what, "unsupported .npy format version " + std::to_string(major) + "." + std::to_string(data[7]));
+    return 12;
   }
+  fail(what, "unsupported .npy format version " + std::to_string(major) + "." + std::to_string(data[7]));
+}
+
+/// Reorders column-major (Fortran) storage of `n` elements of `es` bytes into row-major.
+void to_row_major(NpyArray& a, std::size_t n, std::size_t es) {
+  std::vector<std::uint8_t> c_order(n * es);
+  const std::size_t nd = a.shape.size();
+  std::vector<std::size_t> idx(nd, 0);
+  for (std::size_t lin = 0; lin < n; ++lin) {
+    std::size_t f = 0, stride = 1;
+    for (std::size_t k = 0; k < nd; ++k) {
+      f += idx[k] * stride;
+      stride *= a.shape[k];
+    }
+    std::memcpy(&c_order[lin * es], &a.bytes[f * es], es);
+    for (std::size_t k = nd; k-- > 0;) {
+      if (++idx[k] < a.shape[k]) break;
+      idx[k] = 0;
+    }
+  }
+  a.bytes.swap(c_order);
+}
+
+}  // namespace
+
+NpyArray parse_npy(const std::uint8_t* data, std::size_t size, const std::string& what) {
+  static const char magic[] = "\x93NUMPY";
+  if (size < 10 || std::memcmp(data, magic, 6) != 0) fail(what, "not a .npy array (bad magic)");
+  std::size_t header_len;
+  std::size_t offset = header_length(data, size, what, header_len);
   if (header_len > size - offset) fail(what, "truncated .npy header");
   HeaderParser header(std::string(reinterpret_cast<const char*>(data + offset), header_len), what);
   offset += header_len;
@@ -268,25 +296,7 @@ NpyArray parse_npy(const std::uint8_t* data, std::size_t size, const std::string
   if (info.swap) {
     for (std::size_t i = 0; i < n; ++i) std::reverse(a.bytes.begin() + i * es, a.bytes.begin() + (i + 1) * es);
   }
-  if (fortran == "True" && a.shape.size() > 1) {
-    // Reorder column-major storage into row-major.
-    std::vector<std::uint8_t> c_order(nbytes);
-    const std::size_t nd = a.shape.size();
-    std::vector<std::size_t> idx(nd, 0);
-    for (std::size_t lin = 0; lin < n; ++lin) {
-      std::size_t f = 0, stride = 1;
-      for (std::size_t k = 0; k < nd; ++k) {
-        f += idx[k] * stride;
-        stride *= a.shape[k];
-      }
-      std::memcpy(&c_order[lin * es], &a.bytes[f * es], es);
-      for (std::size_t k = nd; k-- > 0;) {
-        if (++idx[k] < a.shape[k]) break;
-        idx[k] = 0;
-      }
-    }
-    a.bytes.swap(c_order);
-  }
+  if (fortran == "True" && a.shape.size() > 1) to_row_major(a, n, es);
   return a;
 }
 

@@ -155,14 +155,21 @@ OccupancyGrid read_gridmap(const std::string& path) {
   return g;
 }
 
-OccupancyGrid read_map_server_yaml(const std::string& path) {
-  check_file(path);
+namespace {
+
+/// The keys of a map_server YAML that the map needs.
+struct MapYaml {
+  std::string image, mode = "trinary";
+  double resolution = 0, occupied_thresh = 0.65, free_thresh = 0.196, origin_x = 0, origin_y = 0;
+  bool negate = false;
+};
+
+MapYaml parse_map_yaml(const std::string& path) {
   std::ifstream in(path);
   if (!in) fail(path, "cannot open the map YAML");
-  std::string image, mode = "trinary", origin;
-  double resolution = 0, occupied_thresh = 0.65, free_thresh = 0.196;
-  bool negate = false, have_res = false, have_origin = false;
-  std::string line;
+  MapYaml y;
+  std::string origin, line;
+  bool have_res = false, have_origin = false;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
@@ -172,25 +179,29 @@ OccupancyGrid read_map_server_yaml(const std::string& path) {
     const auto colon = line.find(':');
     if (colon == std::string::npos) fail(path, "line " + std::to_string(n) + ": expected 'key: value'");
     const std::string key = trim(line.substr(0, colon)), value = trim(line.substr(colon + 1));
-    if (key == "image") image = value;
-    else if (key == "resolution") resolution = number(path, key, value), have_res = true;
+    if (key == "image") y.image = value;
+    else if (key == "resolution") y.resolution = number(path, key, value), have_res = true;
     else if (key == "origin") origin = value, have_origin = true;
-    else if (key == "negate") negate = number(path, key, value) != 0;
-    else if (key == "occupied_thresh") occupied_thresh = number(path, key, value);
-    else if (key == "free_thresh") free_thresh = number(path, key, value);
-    else if (key == "mode") mode = value;
+    else if (key == "negate") y.negate = number(path, key, value) != 0;
+    else if (key == "occupied_thresh") y.occupied_thresh = number(path, key, value);
+    else if (key == "free_thresh") y.free_thresh = number(path, key, value);
+    else if (key == "mode") y.mode = value;
   }
-  if (image.empty()) fail(path, "no 'image:' key: not a map_server map");
+  if (y.image.empty()) fail(path, "no 'image:' key: not a map_server map");
   if (!have_res) fail(path, "no 'resolution:' key");
   if (!have_origin) fail(path, "no 'origin:' key");
-  if (mode != "trinary" && mode != "scale") fail(path, "mode '" + mode + "' is not supported (trinary or scale)");
+  if (y.mode != "trinary" && y.mode != "scale") fail(path, "mode '" + y.mode + "' is not supported (trinary or scale)");
   std::replace(origin.begin(), origin.end(), ',', ' ');
   if (origin.size() < 2 || origin.front() != '[' || origin.back() != ']')
     fail(path, "origin: expected [x, y, yaw], got '" + origin + "'");
   std::istringstream o(origin.substr(1, origin.size() - 2));
-  double ox = 0, oy = 0, yaw = 0;
-  if (!(o >> ox >> oy >> yaw)) fail(path, "origin: expected [x, y, yaw], got '" + origin + "'");
+  double yaw = 0;
+  if (!(o >> y.origin_x >> y.origin_y >> yaw)) fail(path, "origin: expected [x, y, yaw], got '" + origin + "'");
   if (std::abs(yaw) > 1e-9) fail(path, "origin: rotated maps (yaw " + std::to_string(yaw) + ") are not supported");
+  return y;
+}
+
+cv::Mat read_map_picture(const std::string& path, const std::string& image) {
   const fs::path image_path = fs::path(image).is_absolute() ? fs::path(image) : fs::path(path).parent_path() / image;
   if (!fs::exists(image_path)) fail(path, "its image '" + image_path.string() + "' is missing");
   cv::Mat m;
@@ -200,11 +211,20 @@ OccupancyGrid read_map_server_yaml(const std::string& path) {
     fail(image_path.string(), std::string("unreadable map image: ") + e.what());
   }
   if (m.empty()) fail(image_path.string(), "unreadable or corrupt map image");
+  return m;
+}
+
+}  // namespace
+
+OccupancyGrid read_map_server_yaml(const std::string& path) {
+  check_file(path);
+  const MapYaml y = parse_map_yaml(path);
+  const cv::Mat m = read_map_picture(path, y.image);
   OccupancyGrid g;
   g.source = path;
-  g.resolution = resolution;
-  g.origin_x = ox;
-  g.origin_y = oy;
+  g.resolution = y.resolution;
+  g.origin_x = y.origin_x;
+  g.origin_y = y.origin_y;
   g.width = m.cols;
   g.height = m.rows;
   check_geometry(g);
@@ -213,10 +233,10 @@ OccupancyGrid read_map_server_yaml(const std::string& path) {
     const auto* px = m.ptr<std::uint8_t>(r);
     const int j = m.rows - 1 - r;  // image row 0 is the top
     for (int i = 0; i < m.cols; ++i) {
-      const double p = negate ? px[i] / 255.0 : (255 - px[i]) / 255.0;
+      const double p = y.negate ? px[i] / 255.0 : (255 - px[i]) / 255.0;
       float v = 0.5f;  // map_server: between the thresholds is unknown
-      if (mode == "scale") v = p > occupied_thresh || p < free_thresh ? static_cast<float>(p) : 0.5f;
-      else v = p > occupied_thresh ? 1.0f : (p < free_thresh ? 0.0f : 0.5f);
+      if (y.mode == "scale") v = p > y.occupied_thresh || p < y.free_thresh ? static_cast<float>(p) : 0.5f;
+      else v = p > y.occupied_thresh ? 1.0f : (p < y.free_thresh ? 0.0f : 0.5f);
       g.occupied[static_cast<std::size_t>(j) * g.width + i] = v;
     }
   }

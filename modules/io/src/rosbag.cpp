@@ -12,6 +12,7 @@
 #include "bag_backends.hpp"
 #include "slam/io/bag_file.hpp"
 #include "slam/io/error.hpp"
+#include "stamp_order.hpp"
 
 namespace slam::io {
 namespace {
@@ -96,20 +97,7 @@ class TopicChooser {
   std::string reserved_;
 };
 
-struct StampOrder {
-  bool any = false;
-  double last = 0;
-  std::size_t back = 0;
-  double max_back = 0;
-  void add(double t) {
-    if (any && t < last) {
-      ++back;
-      max_back = std::max(max_back, last - t);
-    }
-    any = true;
-    last = t;
-  }
-};
+using detail::StampOrder;
 
 class Loader {
  public:
@@ -249,16 +237,17 @@ class Loader {
     return std::nullopt;
   }
 
-  void build_scans() {
-    if (o_.order == "seq") {
-      if (any_seq_)
-        std::stable_sort(scans_.begin(), scans_.end(),
-                         [](const auto& a, const auto& b) { return a.second.header.seq < b.second.header.seq; });
-      else
-        warnings_.push_back(choose_.file() + ": [rosbag] order = seq, but the scans' headers carry no seq (a ROS 2 "
-                            "bag?); kept the receive order");
-    }
-    const std::string frame = strip(scans_.front().second.header.frame_id);
+  void sort_scans_by_seq() {
+    if (any_seq_)
+      std::stable_sort(scans_.begin(), scans_.end(),
+                       [](const auto& a, const auto& b) { return a.second.header.seq < b.second.header.seq; });
+    else
+      warnings_.push_back(choose_.file() + ": [rosbag] order = seq, but the scans' headers carry no seq (a ROS 2 "
+                          "bag?); kept the receive order");
+  }
+
+  /// The lidar mount on the body: the bag's transform to the scans' frame, or the configured one.
+  CPose3D lidar_mount(const std::string& frame) {
     std::string source;
     const auto from_bag = mount_of(frame, &source);
     CPose3D mount(o_.laser_x, o_.laser_y, o_.laser_z, o_.laser_yaw, 0, 0);
@@ -268,12 +257,54 @@ class Loader {
                                (static_topic_.empty() ? std::string("the bag (no tf2_msgs/TFMessage static topic)")
                                                       : static_topic_ + " or fixed transforms on " + tf_topic_) +
                                ": give the mount with --set rosbag.lidar_mount=robot and robot.lidar_x/_y/_yaw");
-      mount = *from_bag;
-    } else if (from_bag && from_bag->distanceTo(mount) > 1e-3) {
+      return *from_bag;
+    }
+    if (from_bag && from_bag->distanceTo(mount) > 1e-3)
       warnings_.push_back(choose_.file() + ": the bag mounts the lidar at x " + fmt(from_bag->x()) + " y " +
                           fmt(from_bag->y()) + " yaw " + fmt(from_bag->yaw()) + " (" + source +
                           "); using the configured [robot] lidar_* instead");
+    return mount;
+  }
+
+  /// Message k (n >= 2 beams) as an MRPT scan on a level plane; `flip` -1 for a lidar mounted upside down.
+  mrpt::obs::CObservation2DRangeScan::Ptr to_scan(std::size_t k, double t, const ros::LaserScan& s,
+                                                  const CPose3D& mount, double flip, double mount_yaw) const {
+    const std::size_t n = s.ranges.size();
+    const auto where = [&] { return "topic " + scan_topic_ + " message " + std::to_string(k + 1) + ": "; };
+    if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment) || s.angle_increment == 0)
+      fail(bag_->path(), where() + "angle_min " + fmt(s.angle_min) + " / angle_increment " + fmt(s.angle_increment) +
+                             " do not describe a scan");
+    const double aperture = (static_cast<double>(n) - 1) * std::abs(s.angle_increment);
+    if (aperture > 2 * kPi + 1e-3)
+      fail(bag_->path(), where() + std::to_string(n) + " beams of " + fmt(s.angle_increment) +
+                             " rad span more than a full turn");
+    if (!(s.range_max > 0) || !std::isfinite(s.range_max) || !std::isfinite(s.range_min))
+      fail(bag_->path(), where() + "range_min " + fmt(s.range_min) + " / range_max " + fmt(s.range_max) +
+                             " are not a valid range interval");
+    auto scan = mrpt::obs::CObservation2DRangeScan::Create();
+    scan->sensorLabel = "LASER";
+    scan->timestamp = from_seconds(t);
+    scan->aperture = static_cast<float>(aperture);
+    // Beam i points at angle_min + i*increment in the laser frame, i.e. at
+    // mount_yaw + flip*(centre + sign(increment)*local_i) on the body.
+    const double centre = s.angle_min + 0.5 * (static_cast<double>(n) - 1) * s.angle_increment;
+    scan->rightToLeft = flip * s.angle_increment > 0;
+    scan->sensorPose = CPose3D(mount.x(), mount.y(), mount.z(), mount_yaw + flip * centre, 0, 0);
+    scan->maxRange = s.range_max;
+    scan->resizeScan(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float r = s.ranges[i];
+      scan->setScanRange(i, std::isfinite(r) ? r : 0.0f);
+      // REP 117: outside [range_min, range_max] (or inf/NaN) is no measurement.
+      scan->setScanRangeValidity(i, std::isfinite(r) && r >= s.range_min && r < s.range_max);
     }
+    return scan;
+  }
+
+  void build_scans() {
+    if (o_.order == "seq") sort_scans_by_seq();
+    const std::string frame = strip(scans_.front().second.header.frame_id);
+    const CPose3D mount = lidar_mount(frame);
     // The scan plane must be level; a lidar mounted upside down mirrors the beam order.
     mrpt::math::CMatrixDouble33 R;
     mount.getRotationMatrix(R);
@@ -283,47 +314,17 @@ class Loader {
                           " deg from level; scans are used as if level");
     const double flip = R(2, 2) < 0 ? -1.0 : 1.0;
     const double mount_yaw = std::atan2(R(1, 0), R(0, 0));
-
     StampOrder order;
     std::size_t short_scans = 0, frames_differ = 0;
     for (std::size_t k = 0; k < scans_.size(); ++k) {
       const auto& [t, s] = scans_[k];
-      const std::size_t n = s.ranges.size();
-      if (n < 2) {
+      if (s.ranges.size() < 2) {
         ++short_scans;
         continue;
       }
       if (strip(s.header.frame_id) != frame) ++frames_differ;
-      const auto where = [&] { return "topic " + scan_topic_ + " message " + std::to_string(k + 1) + ": "; };
-      if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment) || s.angle_increment == 0)
-        fail(bag_->path(), where() + "angle_min " + fmt(s.angle_min) + " / angle_increment " +
-                               fmt(s.angle_increment) + " do not describe a scan");
-      const double aperture = (static_cast<double>(n) - 1) * std::abs(s.angle_increment);
-      if (aperture > 2 * kPi + 1e-3)
-        fail(bag_->path(), where() + std::to_string(n) + " beams of " + fmt(s.angle_increment) +
-                               " rad span more than a full turn");
-      if (!(s.range_max > 0) || !std::isfinite(s.range_max) || !std::isfinite(s.range_min))
-        fail(bag_->path(), where() + "range_min " + fmt(s.range_min) + " / range_max " + fmt(s.range_max) +
-                               " are not a valid range interval");
-      auto scan = mrpt::obs::CObservation2DRangeScan::Create();
-      scan->sensorLabel = "LASER";
-      scan->timestamp = from_seconds(t);
-      scan->aperture = static_cast<float>(aperture);
-      // Beam i points at angle_min + i*increment in the laser frame, i.e. at
-      // mount_yaw + flip*(centre + sign(increment)*local_i) on the body.
-      const double centre = s.angle_min + 0.5 * (static_cast<double>(n) - 1) * s.angle_increment;
-      scan->rightToLeft = flip * s.angle_increment > 0;
-      scan->sensorPose = CPose3D(mount.x(), mount.y(), mount.z(), mount_yaw + flip * centre, 0, 0);
-      scan->maxRange = s.range_max;
-      scan->resizeScan(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const float r = s.ranges[i];
-        scan->setScanRange(i, std::isfinite(r) ? r : 0.0f);
-        // REP 117: outside [range_min, range_max] (or inf/NaN) is no measurement.
-        scan->setScanRangeValidity(i, std::isfinite(r) && r >= s.range_min && r < s.range_max);
-      }
+      log_.scans.push_back(to_scan(k, t, s, mount, flip, mount_yaw));
       order.add(t);
-      log_.scans.push_back(std::move(scan));
     }
     scans_.clear();
     if (log_.scans.empty()) fail(bag_->path(), "topic " + scan_topic_ + " has no scans with 2 or more beams");

@@ -86,6 +86,15 @@ std::string fmt(double v) {
   return buf;
 }
 
+/// The IMU's stamps and its yaw rate, low-passed at `cutoff_hz`.
+void imu_yaw_rates(const io::SensorLog& log, double cutoff_hz, std::vector<double>& t, std::vector<double>& w) {
+  for (const auto& m : log.imu) {
+    t.push_back(io::to_seconds(m->timestamp));
+    w.push_back(m->get(mrpt::obs::IMU_WZ));
+  }
+  w = lowpass(t, w, cutoff_hz);
+}
+
 }  // namespace
 
 std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOptions& o, MotionStats* stats) {
@@ -99,13 +108,7 @@ std::vector<MotionStep> motion_steps(const io::SensorLog& log, const OdometryOpt
   if (!(o.track_width > 0)) throw std::invalid_argument("odometry: track_width must be positive");
   if (!(o.max_speed > 0)) throw std::invalid_argument("odometry: max_speed must be positive");
   std::vector<double> it, iw;
-  if (o.use_imu) {
-    for (const auto& m : log.imu) {
-      it.push_back(io::to_seconds(m->timestamp));
-      iw.push_back(m->get(mrpt::obs::IMU_WZ));
-    }
-    iw = lowpass(it, iw, o.imu_cutoff_hz);
-  }
+  if (o.use_imu) imu_yaw_rates(log, o.imu_cutoff_hz, it, iw);
   std::vector<double> et;
   et.reserve(enc.size());
   for (const auto& e : enc) et.push_back(e.t);

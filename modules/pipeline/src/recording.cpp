@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "slam/io/carmen.hpp"
@@ -27,6 +28,11 @@ const char* const k3dFiles = "floor.pcd, cloud.pcd, map.bt, map_color.ot";
 
 std::string not_written(const Config& c) {
   return std::string(kTextureFiles) + (c.texture.builder.export_3d ? std::string(", ") + k3dFiles : std::string());
+}
+
+/// The [robot] lidar mount: x, y, z, yaw.
+std::tuple<double, double, double, double> mount(const RobotOptions& r) {
+  return {r.lidar_x, r.lidar_y, r.lidar_z, r.lidar_yaw};
 }
 
 // Decides whether the camera can be used, before loading: a run asked for the
@@ -71,38 +77,33 @@ bool camera_available(const Config& c, std::vector<std::string>& warnings) {
   return false;
 }
 
+// The readers name the [robot] lidar mount lidar_* (ECE276A) or laser_* (CARMEN, bags).
+io::SensorLog load_ece276a_folder(const Config& c, bool camera) {
+  io::Ece276aOptions o;
+  o.folder = c.input.path;
+  o.dataset = c.input.dataset;
+  o.imu = c.input.use_imu;
+  o.lidar = c.input.use_lidar;
+  o.camera = camera;
+  o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
+  std::tie(o.lidar_x, o.lidar_y, o.lidar_z, o.lidar_yaw) = mount(c.robot);
+  return io::load_ece276a(o);
+}
+
 io::SensorLog load_log(const Config& c, bool camera) {
-  if (c.input.format == "ece276a") {
-    io::Ece276aOptions o;
-    o.folder = c.input.path;
-    o.dataset = c.input.dataset;
-    o.imu = c.input.use_imu;
-    o.lidar = c.input.use_lidar;
-    o.camera = camera;
-    o.rgb_pair_tolerance = c.texture.rgb_pair_tolerance;
-    o.lidar_x = c.robot.lidar_x;
-    o.lidar_y = c.robot.lidar_y;
-    o.lidar_z = c.robot.lidar_z;
-    o.lidar_yaw = c.robot.lidar_yaw;
-    return io::load_ece276a(o);
-  }
+  if (c.input.format == "ece276a") return load_ece276a_folder(c, camera);
   if (c.input.format == "carmen") {
     io::CarmenOptions o;
     o.path = c.input.path;
     o.fov_deg = c.carmen.fov_deg;
-    o.laser_x = c.robot.lidar_x;
-    o.laser_y = c.robot.lidar_y;
-    o.laser_yaw = c.robot.lidar_yaw;
+    std::tie(o.laser_x, o.laser_y, std::ignore, o.laser_yaw) = mount(c.robot);
     return io::load_carmen(o);
   }
   if (c.input.format == "rosbag") {
     io::RosbagOptions o = c.rosbag.bag;
     o.path = c.input.path;
     o.imu = c.input.use_imu;
-    o.laser_x = c.robot.lidar_x;
-    o.laser_y = c.robot.lidar_y;
-    o.laser_z = c.robot.lidar_z;
-    o.laser_yaw = c.robot.lidar_yaw;
+    std::tie(o.laser_x, o.laser_y, o.laser_z, o.laser_yaw) = mount(c.robot);
     return io::load_rosbag(o);
   }
   return io::load_rawlog(c.input.path);

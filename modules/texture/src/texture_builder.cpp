@@ -59,24 +59,54 @@ std::vector<ColorPoint> to_world(std::vector<ColorPoint> body, const mrpt::poses
   return body;
 }
 
-FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map,
-                          const std::vector<std::uint8_t>& paintable) {
-  const double cpu0 = thread_cpu_seconds();
-  // Per-thread images: their buffers are reused from frame to frame.
-  thread_local io::DepthImage16 disparity;
-  thread_local io::ColorImage rgb;
+/// The frame's two images, into the caller's (reused) buffers; a disparity
+/// image of another size than the camera's is an error naming the file.
+void read_frame_images(const FrameJob& job, const TextureOptions& o, io::DepthImage16& disparity, io::ColorImage& rgb) {
   io::read_depth_frame(job.disparity_path, disparity);
   if (disparity.width != o.kinect.width || disparity.height != o.kinect.height)
     io::fail(job.disparity_path, "disparity image is " + std::to_string(disparity.width) + "x" +
                                      std::to_string(disparity.height) + ", expected " +
                                      std::to_string(o.kinect.width) + "x" + std::to_string(o.kinect.height));
   io::read_color_frame(job.rgb_path, rgb);
+}
+
+/// The fused fast path of the RANSAC floor: classify, project onto the plane,
+/// go to world and pick the cell in one pass, with the same arithmetic as
+/// select_floor + to_world_in_place (so the same samples). Calls
+/// add_sample(point, world x, world y) per inlier; returns how many there were.
+template <class AddSample>
+std::size_t paint_plane_inliers(const std::vector<ColorPoint>& body, const mrpt::poses::CPose3D& body_in_world,
+                                const FloorOptions& fo, AddSample&& add_sample) {
+  const FloorPlane plane = fit_floor_plane(body, fo);
+  if (!plane.found) return 0;
+  const auto& R = body_in_world.getRotationMatrix();
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double tx = body_in_world.x(), ty = body_in_world.y();
+  std::size_t inliers = 0;
+  for (const auto& p : body) {
+    const double dist = plane.nx * p.x + plane.ny * p.y + plane.nz * p.z + plane.d;
+    if (std::abs(dist) >= fo.distance) continue;
+    ++inliers;
+    const double x = static_cast<float>(p.x - dist * plane.nx);
+    const double y = static_cast<float>(p.y - dist * plane.ny);
+    const double z = static_cast<float>(p.z - dist * plane.nz);
+    const float wx = static_cast<float>(r00 * x + r01 * y + r02 * z + tx);
+    const float wy = static_cast<float>(r10 * x + r11 * y + r12 * z + ty);
+    add_sample(p, wx, wy);
+  }
+  return inliers;
+}
+
+FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const TextureMap& map,
+                          const std::vector<std::uint8_t>& paintable) {
+  const double cpu0 = thread_cpu_seconds();
+  // Per-thread images: their buffers are reused from frame to frame.
+  thread_local io::DepthImage16 disparity;
+  thread_local io::ColorImage rgb;
+  read_frame_images(job, o, disparity, rgb);
   FrameResult r;
   thread_local std::vector<ColorPoint> body, floor;
   body_cloud(disparity, rgb, o.kinect, o.cloud, body, &r.cloud, o.rgb_motion_compensation ? &job.rgb_motion : nullptr);
-  const auto& R = job.body_in_world.getRotationMatrix();
-  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const double tx = job.body_in_world.x(), ty = job.body_in_world.y();
   auto add_sample = [&](const ColorPoint& p, double wx, double wy) {
     const long cell = map.cell_of(wx, wy);
     if (cell < 0) return;
@@ -88,24 +118,8 @@ FrameResult process_frame(const FrameJob& job, const TextureOptions& o, const Te
     r.samples.push_back({cell, p.r, p.g, p.b, w});
   };
   if (o.floor.method == "ransac" && !o.export_3d) {
-    // Fused fast path: classify, project onto the plane, go to world and pick the cell in one pass,
-    // with the same arithmetic as select_floor + to_world_in_place (so the same samples).
-    const FloorPlane plane = fit_floor_plane(body, o.floor);
-    std::size_t inliers = 0;
-    if (plane.found) {
-      r.samples.reserve(body.size());
-      for (const auto& p : body) {
-        const double dist = plane.nx * p.x + plane.ny * p.y + plane.nz * p.z + plane.d;
-        if (std::abs(dist) >= o.floor.distance) continue;
-        ++inliers;
-        const double x = static_cast<float>(p.x - dist * plane.nx);
-        const double y = static_cast<float>(p.y - dist * plane.ny);
-        const double z = static_cast<float>(p.z - dist * plane.nz);
-        const float wx = static_cast<float>(r00 * x + r01 * y + r02 * z + tx);
-        const float wy = static_cast<float>(r10 * x + r11 * y + r12 * z + ty);
-        add_sample(p, wx, wy);
-      }
-    }
+    r.samples.reserve(body.size());
+    const std::size_t inliers = paint_plane_inliers(body, job.body_in_world, o.floor, add_sample);
     r.floor_found = inliers > 0 && inliers >= static_cast<std::size_t>(o.floor.min_inliers);
     if (!r.floor_found) {
       r.samples.clear();

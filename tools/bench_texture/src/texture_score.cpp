@@ -54,27 +54,26 @@ MapImage read_map_image(const std::string& yaml) {
   return m;
 }
 
-Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::poses::CPose2D& frame,
-                    const ScoreOptions& o, cv::Mat* error_image) {
-  // Integral image of the truth: its mean over any window in O(1).
-  cv::Mat integral;
-  cv::integral(truth.bgr, integral, CV_64F);
-  const int tw = truth.bgr.cols, th = truth.bgr.rows;
-  const double cs = std::cos(frame.phi()), sn = std::sin(frame.phi());
+namespace {
 
-  struct Cell {
-    double x, y;  // centre, truth frame
-    double bgr[3];
-    int row, col;  // in the texture
-  };
+struct Cell {
+  double x, y;  // centre, truth frame
+  double bgr[3];
+  int row, col;  // in the texture
+};
+
+bool on_floor(const MapImage& f, double x, double y) {
+  const int c = static_cast<int>(std::floor((x - f.origin_x) / f.resolution));
+  const int r = f.bgr.rows - 1 - static_cast<int>(std::floor((y - f.origin_y) / f.resolution));
+  return c >= 0 && r >= 0 && c < f.bgr.cols && r < f.bgr.rows && f.bgr.at<cv::Vec3b>(r, c)[0] == 254;
+}
+
+/// The painted texture cells to compare, placed in the truth frame by `frame`;
+/// counts the region's cells and the painted cells off the true floor.
+std::vector<Cell> cells_to_compare(const MapImage& tex, const mrpt::poses::CPose2D& frame, const ScoreOptions& o,
+                                   std::size_t& region_cells, std::size_t& off_floor) {
+  const double cs = std::cos(frame.phi()), sn = std::sin(frame.phi());
   std::vector<Cell> cells;
-  std::size_t region_cells = 0, off_floor = 0;
-  auto on_floor = [&](double x, double y) {
-    const auto& f = *o.floor;
-    const int c = static_cast<int>(std::floor((x - f.origin_x) / f.resolution));
-    const int r = f.bgr.rows - 1 - static_cast<int>(std::floor((y - f.origin_y) / f.resolution));
-    return c >= 0 && r >= 0 && c < f.bgr.cols && r < f.bgr.rows && f.bgr.at<cv::Vec3b>(r, c)[0] == 254;
-  };
   for (int r = 0; r < tex.bgr.rows; ++r)
     for (int c = 0; c < tex.bgr.cols; ++c) {
       const double mx = tex.origin_x + (c + 0.5) * tex.resolution;
@@ -84,7 +83,7 @@ Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::pose
         if (x < o.x0 || x > o.x1 || y < o.y0 || y > o.y1) continue;
         ++region_cells;
       }
-      if (o.floor && !on_floor(x, y)) {
+      if (o.floor && !on_floor(*o.floor, x, y)) {
         off_floor += tex.seen.at<std::uint8_t>(r, c) != 0;
         continue;
       }
@@ -92,34 +91,52 @@ Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::pose
       const auto& p = tex.bgr.at<cv::Vec3b>(r, c);
       cells.push_back({x, y, {double(p[0]), double(p[1]), double(p[2])}, r, c});
     }
+  return cells;
+}
 
-  // Error at shift (sx, sy) metres: the truth window (a texture cell, axis-aligned
-  // in the truth frame) is moved by the shift.
+/// Mean absolute error per channel (BGR) at shift (sx, sy) metres: the truth
+/// window (a texture cell, axis-aligned in the truth frame) moved by the
+/// shift, its mean from the truth's integral image; `n` cells compared.
+void shifted_error(const std::vector<Cell>& cells, const MapImage& truth, const cv::Mat& integral, double half, double sx,
+                   double sy, double out[3], std::size_t& n, cv::Mat* per_cell = nullptr) {
+  const int tw = truth.bgr.cols, th = truth.bgr.rows;
+  out[0] = out[1] = out[2] = 0;
+  n = 0;
+  for (const auto& cell : cells) {
+    const int c0 = static_cast<int>(std::lround((cell.x + sx - half - truth.origin_x) / truth.resolution));
+    const int c1 = static_cast<int>(std::lround((cell.x + sx + half - truth.origin_x) / truth.resolution));
+    const int top = static_cast<int>(std::lround(th - (cell.y + sy + half - truth.origin_y) / truth.resolution));
+    const int bottom = static_cast<int>(std::lround(th - (cell.y + sy - half - truth.origin_y) / truth.resolution));
+    if (c0 < 0 || top < 0 || c1 > tw || bottom > th || c1 <= c0 || bottom <= top) continue;
+    const double area = double(c1 - c0) * (bottom - top);
+    const auto& a = integral.at<cv::Vec3d>(top, c0);
+    const auto& b = integral.at<cv::Vec3d>(top, c1);
+    const auto& c = integral.at<cv::Vec3d>(bottom, c0);
+    const auto& d = integral.at<cv::Vec3d>(bottom, c1);
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::abs(cell.bgr[k] - (d[k] - b[k] - c[k] + a[k]) / area);
+      out[k] += e;
+      sum += e;
+    }
+    if (per_cell) per_cell->at<float>(cell.row, cell.col) = static_cast<float>(sum / 3);
+    ++n;
+  }
+  for (int k = 0; k < 3; ++k) out[k] = n ? out[k] / double(n) : NAN;
+}
+
+}  // namespace
+
+Score score_texture(const MapImage& tex, const MapImage& truth, const mrpt::poses::CPose2D& frame,
+                    const ScoreOptions& o, cv::Mat* error_image) {
+  // Integral image of the truth: its mean over any window in O(1).
+  cv::Mat integral;
+  cv::integral(truth.bgr, integral, CV_64F);
+  std::size_t region_cells = 0, off_floor = 0;
+  const std::vector<Cell> cells = cells_to_compare(tex, frame, o, region_cells, off_floor);
   const double half = 0.5 * tex.resolution;
   auto error = [&](double sx, double sy, double out[3], std::size_t& n, cv::Mat* per_cell = nullptr) {
-    out[0] = out[1] = out[2] = 0;
-    n = 0;
-    for (const auto& cell : cells) {
-      const int c0 = static_cast<int>(std::lround((cell.x + sx - half - truth.origin_x) / truth.resolution));
-      const int c1 = static_cast<int>(std::lround((cell.x + sx + half - truth.origin_x) / truth.resolution));
-      const int top = static_cast<int>(std::lround(th - (cell.y + sy + half - truth.origin_y) / truth.resolution));
-      const int bottom = static_cast<int>(std::lround(th - (cell.y + sy - half - truth.origin_y) / truth.resolution));
-      if (c0 < 0 || top < 0 || c1 > tw || bottom > th || c1 <= c0 || bottom <= top) continue;
-      const double area = double(c1 - c0) * (bottom - top);
-      const auto& a = integral.at<cv::Vec3d>(top, c0);
-      const auto& b = integral.at<cv::Vec3d>(top, c1);
-      const auto& c = integral.at<cv::Vec3d>(bottom, c0);
-      const auto& d = integral.at<cv::Vec3d>(bottom, c1);
-      double sum = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double e = std::abs(cell.bgr[k] - (d[k] - b[k] - c[k] + a[k]) / area);
-        out[k] += e;
-        sum += e;
-      }
-      if (per_cell) per_cell->at<float>(cell.row, cell.col) = static_cast<float>(sum / 3);
-      ++n;
-    }
-    for (int k = 0; k < 3; ++k) out[k] = n ? out[k] / double(n) : NAN;
+    shifted_error(cells, truth, integral, half, sx, sy, out, n, per_cell);
   };
 
   Score s;

@@ -52,7 +52,7 @@
 #include <vector>
 
 #include "slam/config/command_line.hpp"
-#include "slam/eval/trajectory_eval.hpp"
+#include "slam/eval/report.hpp"
 #include "slam/io/error.hpp"
 
 namespace {

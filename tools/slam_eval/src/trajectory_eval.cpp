@@ -1,4 +1,4 @@
-#include "slam/eval/trajectory_eval.hpp"
+#include "slam/eval/report.hpp"
 
 #include <mrpt/math/wrap2pi.h>
 

@@ -84,14 +84,72 @@ void push(std::vector<ControlSegment>& segs, const World& world, const RobotOpti
   segs.push_back(s);
 }
 
-TrueMotion waypoint_motion(const Scenario& sc) {
-  const MotionOptions& m = sc.motion;
+/// The waypoints in driving order over all laps (the start excluded).
+std::vector<V2> route_targets(const MotionOptions& m) {
   const auto& wp = m.waypoints;
   std::vector<V2> targets;
   for (int lap = 0; lap < m.laps; ++lap) {
     for (std::size_t i = 1; i < wp.size(); ++i) targets.push_back(wp[i]);
     if (m.closed) targets.push_back(wp[0]);
   }
+  return targets;
+}
+
+/// Stops the robot at time t and lifts it to the teleport's pose (a new
+/// segment, on the floor there); records the jump. Returns the new segment.
+const ControlSegment& teleport(const Scenario& sc, double t, const Teleport& jump, std::vector<ControlSegment>& segs,
+                               std::vector<Jump>& jumps) {
+  push(segs, sc.world, sc.robot, t, 0, 0);
+  ControlSegment& s = segs.back();
+  jumps.push_back({t, mrpt::poses::CPose2D(s.x, s.y, s.yaw), mrpt::poses::CPose2D(jump.to.x, jump.to.y, jump.yaw)});
+  s.x = jump.to.x;
+  s.y = jump.to.y;
+  s.yaw = mrpt::math::wrapToPi(jump.yaw);
+  double z, pitch, roll;
+  floor_attitude(sc.world, sc.robot, s.x, s.y, s.yaw, z, pitch, roll);
+  s.cos_pitch = std::cos(pitch);
+  return s;
+}
+
+/// Moves `i` past the targets reached at (x, y); `jump` is set when a
+/// teleport is due at one of them.
+void advance_targets(const MotionOptions& m, const std::vector<V2>& targets, double x, double y, std::size_t& i,
+                     const Teleport*& jump) {
+  while (i < targets.size()) {
+    const double dist = std::hypot(targets[i].x - x, targets[i].y - y);
+    const bool last = i + 1 == targets.size();
+    if (dist >= (last ? 0.05 : m.waypoint_tolerance)) return;
+    ++i;
+    for (const auto& tp : m.teleports)
+      if (static_cast<std::size_t>(tp.waypoint) == i) jump = &tp;
+  }
+}
+
+/// The controller's wish towards target i from (x, y, yaw): speed and yaw rate.
+void steer(const MotionOptions& m, const std::vector<V2>& targets, std::size_t i, double x, double y, double yaw,
+           double& v_des, double& w_des) {
+  const V2 tg = targets[i];
+  const double dist = std::hypot(tg.x - x, tg.y - y);
+  const double err = mrpt::math::wrapToPi(std::atan2(tg.y - y, tg.x - x) - yaw);
+  // Speed through the waypoint: slow for sharp turns, zero at the end.
+  double v_corner = 0;
+  if (i + 1 < targets.size()) {
+    const V2 prev = i == 0 ? m.waypoints[0] : targets[i - 1], next = targets[i + 1];
+    const double turn = std::abs(mrpt::math::wrapToPi(std::atan2(next.y - tg.y, next.x - tg.x) -
+                                                      std::atan2(tg.y - prev.y, tg.x - prev.x)));
+    v_corner = turn > M_PI / 6 ? std::min(m.corner_speed, m.max_speed) : m.max_speed;
+  }
+  const double c = std::max(0.0, std::cos(err));
+  // Brake so the speed at the waypoint's tolerance circle is v_corner (at the last one: stop on it).
+  const double room = i + 1 == targets.size() ? dist : std::max(0.0, dist - m.waypoint_tolerance);
+  v_des = std::min(m.max_speed * c * c * c, std::sqrt(v_corner * v_corner + 2 * 0.8 * m.max_accel * room));
+  w_des = std::clamp(3.0 * err, -m.max_yaw_rate, m.max_yaw_rate);
+}
+
+TrueMotion waypoint_motion(const Scenario& sc) {
+  const MotionOptions& m = sc.motion;
+  const auto& wp = m.waypoints;
+  const std::vector<V2> targets = route_targets(m);
   std::vector<ControlSegment> segs;
   ControlSegment first;
   first.x = wp[0].x;
@@ -114,31 +172,13 @@ TrueMotion waypoint_motion(const Scenario& sc) {
   while (true) {
     double v_des = 0, w_des = 0;
     if (!stopping) {
-      while (i < targets.size()) {
-        const double dist = std::hypot(targets[i].x - x, targets[i].y - y);
-        const bool last = i + 1 == targets.size();
-        if (dist < (last ? 0.05 : m.waypoint_tolerance)) {
-          ++i;
-          for (const auto& tp : m.teleports)
-            if (static_cast<std::size_t>(tp.waypoint) == i) jump = &tp;
-          continue;
-        }
-        break;
-      }
+      advance_targets(m, targets, x, y, i, jump);
       if (i == targets.size()) stopping = true;
     }
     if (jump) {
       // Picked up: the robot stops, so the wheels and the gyro see nothing.
       v = w = 0;
-      push(segs, sc.world, sc.robot, t, 0, 0);
-      ControlSegment& s = segs.back();
-      jumps.push_back({t, mrpt::poses::CPose2D(s.x, s.y, s.yaw), mrpt::poses::CPose2D(jump->to.x, jump->to.y, jump->yaw)});
-      s.x = jump->to.x;
-      s.y = jump->to.y;
-      s.yaw = mrpt::math::wrapToPi(jump->yaw);
-      double z, pitch, roll;
-      floor_attitude(sc.world, sc.robot, s.x, s.y, s.yaw, z, pitch, roll);
-      s.cos_pitch = std::cos(pitch);
+      const ControlSegment& s = teleport(sc, t, *jump, segs, jumps);
       x = s.x;
       y = s.y;
       yaw = s.yaw;
@@ -147,22 +187,7 @@ TrueMotion waypoint_motion(const Scenario& sc) {
       continue;
     }
     if (!stopping) {
-      const V2 tg = targets[i];
-      const double dist = std::hypot(tg.x - x, tg.y - y);
-      const double err = mrpt::math::wrapToPi(std::atan2(tg.y - y, tg.x - x) - yaw);
-      // Speed through the waypoint: slow for sharp turns, zero at the end.
-      double v_corner = 0;
-      if (i + 1 < targets.size()) {
-        const V2 prev = i == 0 ? wp[0] : targets[i - 1], next = targets[i + 1];
-        const double turn = std::abs(mrpt::math::wrapToPi(std::atan2(next.y - tg.y, next.x - tg.x) -
-                                                          std::atan2(tg.y - prev.y, tg.x - prev.x)));
-        v_corner = turn > M_PI / 6 ? std::min(m.corner_speed, m.max_speed) : m.max_speed;
-      }
-      const double c = std::max(0.0, std::cos(err));
-      // Brake so the speed at the waypoint's tolerance circle is v_corner (at the last one: stop on it).
-      const double room = i + 1 == targets.size() ? dist : std::max(0.0, dist - m.waypoint_tolerance);
-      v_des = std::min(m.max_speed * c * c * c, std::sqrt(v_corner * v_corner + 2 * 0.8 * m.max_accel * room));
-      w_des = std::clamp(3.0 * err, -m.max_yaw_rate, m.max_yaw_rate);
+      steer(m, targets, i, x, y, yaw, v_des, w_des);
     } else if (std::abs(v) < 1e-9 && std::abs(w) < 1e-9) {
       break;
     }

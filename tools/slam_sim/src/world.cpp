@@ -1,4 +1,4 @@
-#include "slam/sim/world.hpp"
+#include "slam/sim/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -369,29 +369,8 @@ std::string resolve(const std::string& ini_path, const std::string& p) {
   return (fs::path(ini_path).parent_path() / p).lexically_normal().string();
 }
 
-}  // namespace
-
-Scenario load_scenario(const std::string& ini_path, long long seed_override, const std::vector<std::string>& overrides) {
-  Ini ini(ini_path, overrides);
-  Scenario sc;
-  sc.ini_path = ini_path;
-  sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());
-  const int seed = ini.integer("world", "seed", 1);
-  if (seed < 0) ini.bad("world", "seed", "must not be negative");
-  sc.seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override) : static_cast<std::uint64_t>(seed);
-  sc.dataset = ini.integer("world", "dataset", 20);
-  if (sc.dataset < 0) ini.bad("world", "dataset", "must not be negative");
-  sc.start_time = ini.positive("world", "start_time", sc.start_time);
+void read_floor(Ini& ini, Scenario& sc) {
   World& w = sc.world;
-  w.margin = ini.non_negative("world", "margin", w.margin);
-  w.occupancy_resolution = ini.positive("world", "occupancy_resolution", w.occupancy_resolution);
-  SurfaceOpts wall_def{ini.positive("world", "wall_height", 2.5), ini.color("world", "wall_color", Rgb{205, 200, 190}),
-                       Material::Normal};
-  read_walls(ini, w, wall_def, static_cast<std::uint64_t>(seed));
-  read_obstacles(ini, w);
-  read_ramps(ini, w);
-  if (w.walls.empty() && w.boxes.empty() && w.cylinders.empty()) io::fail(ini_path, "[walls]: the world has no walls or obstacles");
-
   FloorStyle& f = w.floor;
   f.seed = ini.has("floor", "seed") ? static_cast<std::uint64_t>(ini.integer("floor", "seed", 1)) : sc.seed;
   f.resolution = ini.positive("floor", "resolution", f.resolution);
@@ -411,7 +390,9 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override, con
   w.compute_bounds();
   const double texels = (w.hi.x - w.lo.x) / f.resolution * (w.hi.y - w.lo.y) / f.resolution;
   if (texels > 1.5e8) ini.bad("floor", "resolution", "the floor raster would exceed 150 Mtexels; use a coarser one");
+}
 
+void read_robot(Ini& ini, Scenario& sc) {
   RobotOptions& r = sc.robot;
   r.meters_per_tick = ini.positive("robot", "meters_per_tick", r.meters_per_tick);
   r.track_width = ini.positive("robot", "track_width", r.track_width);
@@ -426,28 +407,34 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override, con
   k.roll = ini.num("robot", "kinect_roll", k.roll);
   k.pitch = ini.num("robot", "kinect_pitch", k.pitch);
   k.yaw = ini.num("robot", "kinect_yaw", k.yaw);
+}
 
+void read_waypoints(Ini& ini, MotionOptions& m) {
+  m.mode = MotionOptions::Mode::Waypoints;
+  const auto wp = ini.numbers("motion", "waypoints", ini.str("motion", "waypoints", ""));
+  if (wp.size() < 4 || wp.size() % 2) ini.bad("motion", "waypoints", "expected at least two 'x y' pairs");
+  for (std::size_t i = 0; i + 1 < wp.size(); i += 2) m.waypoints.push_back({wp[i], wp[i + 1]});
+  m.closed = ini.boolean("motion", "closed", m.closed);
+  m.laps = ini.integer("motion", "laps", m.laps);
+  if (m.laps < 1) ini.bad("motion", "laps", "must be at least 1");
+  const std::string tp = ini.str("motion", "teleport", "");
+  if (!tp.empty()) {
+    const auto v = ini.numbers("motion", "teleport", tp);
+    if (v.empty() || v.size() % 4) ini.bad("motion", "teleport", "expected groups of 'waypoint x y yaw_deg'");
+    const std::size_t reached = (wp.size() / 2 - 1 + (m.closed ? 1 : 0)) * static_cast<std::size_t>(m.laps);
+    for (std::size_t i = 0; i < v.size(); i += 4) {
+      if (v[i] < 1 || v[i] != std::floor(v[i]) || v[i] > static_cast<double>(reached))
+        ini.bad("motion", "teleport", "waypoint " + std::to_string(v[i]) + " is not one of 1.." + std::to_string(reached));
+      m.teleports.push_back({static_cast<int>(v[i]), {v[i + 1], v[i + 2]}, v[i + 3] * M_PI / 180});
+    }
+  }
+}
+
+void read_motion(Ini& ini, Scenario& sc, const std::string& ini_path) {
   MotionOptions& m = sc.motion;
   const std::string mode = ini.str("motion", "mode", "waypoints");
   if (mode == "waypoints") {
-    m.mode = MotionOptions::Mode::Waypoints;
-    const auto wp = ini.numbers("motion", "waypoints", ini.str("motion", "waypoints", ""));
-    if (wp.size() < 4 || wp.size() % 2) ini.bad("motion", "waypoints", "expected at least two 'x y' pairs");
-    for (std::size_t i = 0; i + 1 < wp.size(); i += 2) m.waypoints.push_back({wp[i], wp[i + 1]});
-    m.closed = ini.boolean("motion", "closed", m.closed);
-    m.laps = ini.integer("motion", "laps", m.laps);
-    if (m.laps < 1) ini.bad("motion", "laps", "must be at least 1");
-    const std::string tp = ini.str("motion", "teleport", "");
-    if (!tp.empty()) {
-      const auto v = ini.numbers("motion", "teleport", tp);
-      if (v.empty() || v.size() % 4) ini.bad("motion", "teleport", "expected groups of 'waypoint x y yaw_deg'");
-      const std::size_t reached = (wp.size() / 2 - 1 + (m.closed ? 1 : 0)) * static_cast<std::size_t>(m.laps);
-      for (std::size_t i = 0; i < v.size(); i += 4) {
-        if (v[i] < 1 || v[i] != std::floor(v[i]) || v[i] > static_cast<double>(reached))
-          ini.bad("motion", "teleport", "waypoint " + std::to_string(v[i]) + " is not one of 1.." + std::to_string(reached));
-        m.teleports.push_back({static_cast<int>(v[i]), {v[i + 1], v[i + 2]}, v[i + 3] * M_PI / 180});
-      }
-    }
+    read_waypoints(ini, m);
   } else if (mode == "replay") {
     m.mode = MotionOptions::Mode::Replay;
     m.replay_encoders = resolve(ini_path, ini.str("motion", "encoders", ""));
@@ -468,7 +455,9 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override, con
   m.waypoint_tolerance = ini.positive("motion", "waypoint_tolerance", m.waypoint_tolerance);
   m.start_pause = ini.non_negative("motion", "start_pause", m.start_pause);
   m.end_pause = ini.non_negative("motion", "end_pause", m.end_pause);
+}
 
+void read_sensors(Ini& ini, Scenario& sc) {
   EncoderOptions& e = sc.encoders;
   read_clock(ini, "encoders", e.clock);
   const std::string scale = ini.str("encoders", "scale", "");
@@ -505,7 +494,10 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override, con
   if (!(fov > 0 && fov <= 360)) ini.bad("lidar", "fov_deg", "must be in (0, 360]");
   l.increment = fov * M_PI / 180 / (l.beams - 1);
   l.angle_min = ini.has("lidar", "first_deg") ? ini.num("lidar", "first_deg", 0) * M_PI / 180 : -0.5 * fov * M_PI / 180;
+}
 
+void read_output_and_kinect(Ini& ini, Scenario& sc) {
+  const LidarOptions& l = sc.lidar;
   OutputOptions& out = sc.output;
   const std::string format = ini.str("output", "format", "ece276a");
   if (format == "ece276a") out.format = OutputOptions::Format::Ece276a;
@@ -528,10 +520,38 @@ Scenario load_scenario(const std::string& ini_path, long long seed_override, con
   kn.disparity_noise = ini.non_negative("kinect", "disparity_noise", kn.disparity_noise);
   kn.max_frames = ini.integer("kinect", "max_frames", kn.max_frames);
   if (kn.max_frames < 0) ini.bad("kinect", "max_frames", "must not be negative");
-
   if (sc.output.format == OutputOptions::Format::Carmen && kn.enabled)
     ini.bad("kinect", "enabled", "CARMEN logs hold no camera: set it false with [output] format = carmen");
+}
 
+}  // namespace
+
+Scenario load_scenario(const std::string& ini_path, long long seed_override, const std::vector<std::string>& overrides) {
+  Ini ini(ini_path, overrides);
+  Scenario sc;
+  sc.ini_path = ini_path;
+  sc.name = ini.str("world", "name", fs::path(ini_path).stem().string());
+  const int seed = ini.integer("world", "seed", 1);
+  if (seed < 0) ini.bad("world", "seed", "must not be negative");
+  sc.seed = seed_override >= 0 ? static_cast<std::uint64_t>(seed_override) : static_cast<std::uint64_t>(seed);
+  sc.dataset = ini.integer("world", "dataset", 20);
+  if (sc.dataset < 0) ini.bad("world", "dataset", "must not be negative");
+  sc.start_time = ini.positive("world", "start_time", sc.start_time);
+  World& w = sc.world;
+  w.margin = ini.non_negative("world", "margin", w.margin);
+  w.occupancy_resolution = ini.positive("world", "occupancy_resolution", w.occupancy_resolution);
+  SurfaceOpts wall_def{ini.positive("world", "wall_height", 2.5), ini.color("world", "wall_color", Rgb{205, 200, 190}),
+                       Material::Normal};
+  read_walls(ini, w, wall_def, static_cast<std::uint64_t>(seed));
+  read_obstacles(ini, w);
+  read_ramps(ini, w);
+  if (w.walls.empty() && w.boxes.empty() && w.cylinders.empty()) io::fail(ini_path, "[walls]: the world has no walls or obstacles");
+
+  read_floor(ini, sc);
+  read_robot(ini, sc);
+  read_motion(ini, sc, ini_path);
+  read_sensors(ini, sc);
+  read_output_and_kinect(ini, sc);
   ini.check_unused({"world", "walls", "obstacles", "ramps", "floor", "robot", "motion", "encoders", "imu", "lidar",
                     "kinect", "output"});
   return sc;

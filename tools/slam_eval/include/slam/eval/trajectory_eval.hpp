@@ -9,67 +9,12 @@
 #include <mrpt/poses/CPose2D.h>
 
 #include <cstddef>
-#include <istream>
 #include <string>
 #include <vector>
 
-#include "slam/io/json_file.hpp"
-#include "slam/io/tum.hpp"
+#include "slam/eval/relations.hpp"
 
 namespace slam::eval {
-
-struct StampedPose2D {
-  double t = 0;
-  mrpt::poses::CPose2D pose;
-};
-using Trajectory2D = std::vector<StampedPose2D>;
-
-/// Projects a TUM trajectory onto the plane: (x, y, yaw) of each pose.
-Trajectory2D to_planar(const std::vector<slam::io::TumPose>& poses);
-/// read_tum + to_planar.
-Trajectory2D read_planar_tum(const std::string& path);
-/// The trajectory of a frame mounted at `mount` on the body (each pose (+)
-/// mount): for references given in a sensor's frame, e.g. the laser's.
-Trajectory2D in_frame(const Trajectory2D& body, const mrpt::poses::CPose2D& mount);
-
-/// One line of a relations file: the reference relative pose from the robot
-/// pose at t1 to the robot pose at t2 (expressed in the frame of the pose at t1).
-struct Relation {
-  double t1 = 0, t2 = 0;
-  mrpt::poses::CPose2D delta;  ///< x, y, yaw; z/roll/pitch of the file are ignored
-  std::size_t line = 0;        ///< 1-based line in the file
-};
-
-/// Parses `timestamp1 timestamp2 x y z roll pitch yaw` lines ('#' and blank
-/// lines skipped). Throws slam::io::InputError "<name>: line N: ..." on a
-/// malformed line (wrong field count, non-number, non-finite value).
-std::vector<Relation> parse_relations(std::istream& in, const std::string& name);
-/// Opens `path` (InputError naming it if unreadable) and parses it.
-std::vector<Relation> read_relations(const std::string& path);
-
-/// Relations drawn from a dense ground-truth (or reference) trajectory, so
-/// the relation metric applies to data that has no hand-made relations file.
-struct RelationOptions {
-  /// Short-term: a relation starts every `short_spacing_m` of travel and ends
-  /// at the first pose `short_distance_m` further along the path, if that
-  /// pose is reached within `short_max_s` (Kuemmerle's relations are mostly
-  /// such pairs of nearby scans).
-  double short_spacing_m = 1.0, short_distance_m = 1.0, short_max_s = 60.0;
-  /// Revisits: from a pose every `revisit_spacing_m` of travel, to each later
-  /// visit of the same place: poses at least `revisit_min_gap_s` later and
-  /// within `revisit_radius_m`; per visit (a run of consecutive such poses)
-  /// the nearest one. These measure global consistency (loop closure).
-  double revisit_spacing_m = 2.0, revisit_min_gap_s = 120.0, revisit_radius_m = 1.0;
-  /// At most this many revisit relations per start pose (nearest visits first).
-  int revisit_max_per_start = 4;
-};
-struct GeneratedRelations {
-  std::vector<Relation> short_term, revisits;
-};
-/// Both kinds of relation from `truth` (sorted by stamp first). Deterministic.
-GeneratedRelations make_relations(const Trajectory2D& truth, const RelationOptions& options = {});
-/// Writes relations in the relations-file format (stamps to the microsecond), atomically.
-void write_relations(const std::string& path, const std::vector<Relation>& relations, const std::string& comment);
 
 /// Summary statistics of a set of non-negative errors. With n == 0 every
 /// figure is NaN (and is written as null to JSON).
@@ -157,25 +102,5 @@ struct RpeResult {
 };
 RpeResult evaluate_rpe(const Trajectory2D& estimate, const Trajectory2D& ground_truth, double tolerance = 1e-3,
                        const RpeOptions& options = {});
-
-/// Everything one run of slam_eval computes; absent parts are not written.
-struct Report {
-  std::string estimate_path;
-  double tolerance = 1e-3;
-  mrpt::poses::CPose2D frame;  ///< frame evaluated, on the estimate's body (identity: the body itself)
-  std::size_t estimate_poses = 0;
-  bool has_relations = false;
-  std::string relations_path;
-  RelationResult relations;
-  std::vector<Relation> relation_list;  ///< the file's relations (for the worst ones' stamps)
-  bool has_ground_truth = false;
-  std::string ground_truth_path;
-  AteResult ate;
-  RpeResult rpe;
-};
-/// Human-readable multi-line summary.
-std::string format_summary(const Report& r);
-/// JSON document (keys documented in main.cpp); write it with io::write_json_file.
-io::Json to_json(const Report& r);
 
 }  // namespace slam::eval

@@ -5,6 +5,7 @@
 #include "slam/io/images.hpp"
 #include "slam/kinect/kinect_model.hpp"
 #include "slam/sim/raycast.hpp"
+#include "slam/sim/sensor_options.hpp"
 
 namespace slam::sim {
 

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "slam/sim/world.hpp"
+#include "slam/sim/scenario.hpp"
 
 namespace slam::sim {
 
