@@ -1,46 +1,49 @@
 // bench_refine: runs the pose-graph refinement on a CARMEN log, starting from
-// its raw odometry, and writes the initial and refined trajectories (TUM,
-// stamped with the laser stamps) for tools/slam_eval.
-//
-// Usage:
-//   bench_refine --log FILE.clf[.gz] --out REFINED.tum [--init-out ODOM.tum]
-//                [--laser-x M] [--odom interp|flaser] [--set NAME=VALUE ...]
-//                [--map-out MAP.png]
-//
-//   --odom interp   odometry interpolated from the ODOM lines at each scan
-//                   stamp (default; fits the scans better where the FLASER
-//                   pose lags);  flaser: the pose stored with each scan.
-//                   Reversing repaired as slam_app's [carmen] repair_reversing;
-//                   the odometry also predicts and pulls the matches, as in slam_app.
-//   --set           overrides a [refine] key of slam_app (see config/reference.ini).
-#include <cstdlib>
+// its odometry, and writes the initial and refined trajectories (TUM, stamped
+// with the laser stamps) for tools/slam_eval. The log and its odometry come
+// from the pipeline library's load_recording, exactly as slam_app loads them
+// ([carmen] odometry and repair_reversing, [odometry] max_speed, the log
+// checks); the refinement is slam_app's [refine] (pose_graph::refine_trajectory),
+// started from the odometry instead of the filter's estimate.
+// `bench_refine --help` lists the options.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "slam/config/option_table.hpp"
-#include "slam/io/carmen.hpp"
+#include "slam/config/command_line.hpp"
 #include "slam/io/error.hpp"
 #include "slam/io/images.hpp"
 #include "slam/io/tum.hpp"
-#include "slam/odometry/scan_odometry.hpp"
+#include "slam/pipeline/config.hpp"
+#include "slam/pipeline/recording.hpp"
 #include "slam/pose_graph/refine.hpp"
 
 namespace {
 
-using slam::pose_graph::RefineOptions;
-
-/// Applies NAME=VALUE overrides to RefineOptions by their [refine] keys (the slam_app ones).
-void apply_overrides(RefineOptions& o, const std::vector<std::string>& sets) {
-  slam::config::OptionTable table;
-  table.add_section("refine", "", o);
-  slam::config::IniFile ini("--set", "");
-  for (const auto& kv : sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw std::runtime_error("--set expects NAME=VALUE, got '" + kv + "'");
-    ini.set("refine", kv.substr(0, eq), kv.substr(eq + 1));
+/// slam_app's config for the run: `ini_path` (a slam_app ini such as
+/// config/carmen.ini) if given, else config/carmen.ini's input settings (a
+/// CARMEN log whose poses are the laser's), with the --set overrides:
+/// SECTION.KEY=VALUE, or NAME=VALUE for a [refine] key.
+slam::pipeline::Config bench_config(const std::string& ini_path, std::vector<std::string> sets) {
+  for (auto& kv : sets) {
+    const auto eq = kv.find('='), dot = kv.find('.');
+    if (eq != std::string::npos && (dot == std::string::npos || dot > eq)) kv = "refine." + kv;
   }
-  table.load(ini, ".", {});
+  if (!ini_path.empty()) return slam::pipeline::load_config(ini_path, sets);
+  slam::config::IniFile ini("(config/carmen.ini input defaults)", "[input]\nformat = carmen\n[robot]\nlidar_x = 0\nlidar_y = 0\nlidar_z = 0\n");
+  std::vector<std::string> cwd_keys;
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('='), dot = kv.find('.');
+    if (eq == std::string::npos) throw slam::io::InputError("--set expects NAME=VALUE, got '" + kv + "'");
+    ini.set(kv.substr(0, dot), kv.substr(dot + 1, eq - dot - 1), kv.substr(eq + 1));
+    cwd_keys.push_back(kv.substr(0, eq));
+  }
+  slam::pipeline::Config c;
+  slam::pipeline::option_table(c).load(ini, ".", cwd_keys, " (see slam_app --help)");
+  return c;
 }
 
 void write(const std::string& path, const std::vector<double>& t, const std::vector<mrpt::poses::CPose2D>& p) {
@@ -74,51 +77,54 @@ void write_map(const std::string& path, const std::vector<mrpt::poses::CPose2D>&
   slam::io::write_gray_image(path, w, h, img);
 }
 
+void print_stats(const slam::pose_graph::RefineStats& st) {
+  std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges
+            << " odometry_edges " << st.odometry_edges << " submaps " << st.submaps << " loops_tested "
+            << st.loop_closures_tested << " accepted " << st.loop_closures_accepted << " rejected "
+            << st.loop_closures_rejected << " optimizations " << st.optimizations << " seconds " << st.seconds
+            << " (sequential " << st.seconds_sequential << " loops " << st.seconds_loops << " optimize "
+            << st.seconds_optimize << " non_keyframes " << st.seconds_non_keyframes << ")\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  slam::io::CarmenOptions carmen;
-  std::string out, init_out, init_in, map_out, odom = "interp";
-  RefineOptions ro;
+  std::string log, ini, out, init_out, init_in, map_out, odom;
+  double laser_x = 0;
   std::vector<std::string> sets;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << a << ": missing value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--log") carmen.path = next();
-    else if (a == "--out") out = next();
-    else if (a == "--init-out") init_out = next();
-    else if (a == "--init") init_in = next();
-    else if (a == "--map-out") map_out = next();
-    else if (a == "--laser-x") carmen.laser_x = std::atof(next().c_str());
-    else if (a == "--odom") odom = next();
-    else if (a == "--set") {
-      sets.push_back(next());
-    } else {
-      std::cerr << "unknown argument '" << a << "'\n";
-      return 2;
-    }
-  }
-  if (carmen.path.empty() || out.empty() || (odom != "interp" && odom != "flaser")) {
-    std::cerr << "usage: bench_refine --log FILE --out REFINED.tum [--init-out ODOM.tum] [--laser-x M] "
-                 "[--odom interp|flaser] [--set NAME=VALUE ...]\n";
-    return 2;
-  }
+  CLI::App cli{"bench_refine: the pose-graph refinement on a CARMEN log from its odometry; writes the initial "
+               "and refined trajectories (TUM, laser stamps) for slam_eval.",
+               "bench_refine"};
+  cli.add_option("--log", log, "CARMEN log (plain or .gz)")->required();
+  cli.add_option("--out", out, "The refined trajectory (TUM)")->required();
+  cli.add_option("--ini", ini, "slam_app ini whose [input]/[robot]/[carmen]/[odometry]/[refine] apply "
+                               "(default: config/carmen.ini's input settings)");
+  cli.add_option("--init-out", init_out, "Also write the initial trajectory (TUM)");
+  cli.add_option("--init", init_in, "Start from this trajectory (TUM, one pose per scan) instead of the odometry");
+  cli.add_option("--map-out", map_out, "Also write a picture of the scans at the refined poses (PNG)");
+  auto* laser = cli.add_option("--laser-x", laser_x, "Laser position on the robot, forward, m (robot.lidar_x; default 0)")
+                    ->check(slam::config::number());
+  cli.add_option("--odom", odom,
+                 "interp: odometry interpolated from the ODOM lines at each scan stamp ([carmen] odometry = odom, the "
+                 "default); flaser: the pose stored with each scan (= laser)")
+      ->check(CLI::IsMember({"interp", "flaser"}));
+  cli.add_option("--set", sets, "SECTION.KEY=VALUE, or NAME=VALUE for a [refine] key of slam_app (see "
+                                "config/reference.ini); repeatable")
+      ->take_all()
+      ->expected(1);
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
+  sets.push_back("input.path=" + log);  // resolved against the working directory, as slam_app's --set
   try {
-    apply_overrides(ro, sets);
-    auto log = slam::io::load_carmen(carmen);
-    // The same odometry as slam_app with config/carmen.ini ([carmen] odometry, repair_reversing).
-    const auto odometry = slam::odometry::odometry_at_scans(log, odom == "interp", true);
-    for (const auto& w : log.warnings) std::cerr << "warning: " << w << "\n";
+    auto config = bench_config(ini, sets);
+    config.input.format = "carmen";
+    if (laser->count()) config.robot.lidar_x = laser_x;
+    if (!odom.empty()) config.carmen.odometry = odom == "interp" ? "odom" : "laser";
+    const auto rec = slam::pipeline::load_recording(config);
+    for (const auto& w : rec.log.warnings) std::cerr << "warning: " << w << "\n";
     std::vector<mrpt::poses::CPose2D> poses;
-    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(log.scans.begin(), log.scans.end());
+    std::vector<mrpt::obs::CObservation2DRangeScan::ConstPtr> scans(rec.log.scans.begin(), rec.log.scans.end());
     std::vector<double> stamps;
-    for (const auto& p : odometry) stamps.push_back(p.t), poses.push_back(p.pose);
+    for (const auto& p : rec.dead_reckoning) stamps.push_back(p.t), poses.push_back(p.pose);
     std::vector<mrpt::poses::CPose2D> initial = poses;
     if (!init_in.empty()) {
       const auto rows = slam::io::read_tum(init_in);
@@ -127,17 +133,12 @@ int main(int argc, char** argv) {
     }
     if (!init_out.empty()) write(init_out, stamps, initial);
     slam::pose_graph::RefineStats st;
-    const auto refined = slam::pose_graph::refine_trajectory(initial, scans, ro, &st, poses, stamps);
+    const auto refined = slam::pose_graph::refine_trajectory(initial, scans, config.refine.graph, &st, poses, stamps);
     write(out, stamps, refined);
     if (!map_out.empty()) write_map(map_out, refined, scans, 0.1);
-    std::cout << "scans " << st.scans << " keyframes " << st.keyframes << " sequential " << st.sequential_edges
-              << " odometry_edges " << st.odometry_edges << " submaps " << st.submaps << " loops_tested "
-              << st.loop_closures_tested << " accepted " << st.loop_closures_accepted << " rejected "
-              << st.loop_closures_rejected << " optimizations " << st.optimizations << " seconds " << st.seconds << " (sequential " << st.seconds_sequential << " loops " << st.seconds_loops
-              << " optimize " << st.seconds_optimize << " non_keyframes " << st.seconds_non_keyframes << ")"
-              << "\n";
+    print_stats(st);
   } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << "bench_refine: " << e.what() << "\n";
     return 1;
   }
   return 0;
