@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "slam/config/command_line.hpp"
 #include "slam/io/error.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "slam/pipeline/pipeline.hpp"
@@ -47,7 +48,8 @@ std::string ini_keys_help() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"slam_app: particle-filter SLAM from a recorded run, driven by one ini file (MRPT's dialect)."};
+  CLI::App cli{"slam_app: particle-filter SLAM from a recorded run, driven by one ini file (MRPT's dialect).",
+               "slam_app"};
   std::string ini_path, out_dir;
   std::vector<std::string> sets;
   bool quiet = false, strict = false, suspect = false;
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
   }, "Print every key as a commented ini file (config/reference.ini) and exit");
   cli.footer(ini_keys_help());
   install_stop_handlers();
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto code = slam::config::parse_command_line(cli, argc, argv)) return *code;
   try {
     auto config = slam::pipeline::load_config(ini_path, sets);
     if (!out_dir.empty()) config.output.dir = out_dir;

@@ -8,4 +8,4 @@ target_include_directories(slam_config PUBLIC include)
 target_link_libraries(slam_config PUBLIC slam::io CLI11::CLI11 PRIVATE mrpt::config)
 slam_warnings(slam_config)
 
-slam_test(config_test SOURCES src/ini_file_test.cpp src/option_table_test.cpp LIBS slam::config)
+slam_test(config_test SOURCES src/ini_file_test.cpp src/option_table_test.cpp src/command_line_test.cpp LIBS slam::config)

@@ -25,8 +25,13 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
     return std::nullopt;
-  } catch (const CLI::Success&) {  // --help (CLI::CallForHelp)
+  } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::Success&) {  // an option that did its job and ends the run (slam_app --help-ini)
     return 0;
   } catch (const CLI::ParseError& e) {
     return command_line_error(app, e.what());
