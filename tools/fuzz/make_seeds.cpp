@@ -46,16 +46,40 @@ std::string npy(const std::string& header, const std::string& data) {
   return out + h + data;
 }
 
-}  // namespace
+namespace ros = slam::io::ros;
 
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: make_seeds DIR\n");
-    return 2;
-  }
-  const fs::path dir = argv[1];
-  for (const char* sub : {"npy", "npz", "carmen", "cdr", "png", "rawlog", "bag"}) fs::create_directories(dir / sub);
+/// One message of each type slam_app reads from bags.
+struct RosSamples {
+  ros::LaserScan scan;
+  ros::Odometry odom;
+  ros::TFMessage tf;
+  ros::Imu imu;
+};
 
+RosSamples ros_samples() {
+  RosSamples m;
+  m.scan.header.stamp = {1600000000, 5000};
+  m.scan.header.frame_id = "laser";
+  m.scan.angle_min = -1.5f;
+  m.scan.angle_increment = 0.5f;
+  m.scan.range_max = 30;
+  m.scan.ranges = {1, 2, 3, 4, 5, 6, 7};
+  m.scan.intensities = {9};
+  m.odom.header.frame_id = "odom";
+  m.odom.child_frame_id = "base_link";
+  m.odom.pose.position = {1, 2, 0};
+  m.odom.twist.linear.x = -0.3;
+  m.tf.transforms.resize(2);
+  m.tf.transforms[0].header.frame_id = "odom";
+  m.tf.transforms[0].child_frame_id = "base_link";
+  m.tf.transforms[1].header.frame_id = "base_link";
+  m.tf.transforms[1].child_frame_id = "laser";
+  m.imu.header.frame_id = "imu_link";
+  m.imu.angular_velocity.z = 0.1;
+  return m;
+}
+
+std::map<std::string, NpyArray> seed_npy(const fs::path& dir) {
   const std::map<std::string, NpyArray> arrays = {
       {"f64", NpyArray::from_double({1.5, -2.0, 3.25}, {3})},
       {"f32", NpyArray::from_float({1, 2, 3, 4, 5, 6}, {2, 3})},
@@ -71,6 +95,10 @@ int main(int argc, char** argv) {
   write(dir / "npy" / "u8_3d.npy",
         npy("{'descr': '|u1', 'fortran_order': True, 'shape': (2, 1, 2), }", std::string("\1\2\3\4", 4)));
 
+  return arrays;
+}
+
+void seed_npz(const fs::path& dir, const std::map<std::string, NpyArray>& arrays) {
   // fuzz_npz: first byte 0 = the rest is the .npz file; 1 / 3 = the rest,
   // split at '|', are the entries of a stored / deflated zip.
   const fs::path tmp = dir / "npz" / "tmp.npz";
@@ -89,7 +117,9 @@ int main(int argc, char** argv) {
   };
   write(dir / "npz" / "entries_stored", "\1" + bytes(arrays.at("f64")) + "|" + bytes(arrays.at("i16")));
   write(dir / "npz" / "entries_deflate", "\3" + bytes(arrays.at("f32")) + "|" + bytes(arrays.at("scalar")));
+}
 
+void seed_carmen(const fs::path& dir) {
   // CARMEN inputs: the first byte selects options in fuzz_carmen.
   const std::string flaser = "FLASER 4 1.0 2.5 81.91 0.0 0.5 0.25 0.1 0.5 0.25 0.1 100.1 bag 100.1\n";
   const std::string odom = "ODOM 0.5 0.25 0.1 0.3 -0.2 0 100.0 bag 100.0\n";
@@ -104,51 +134,32 @@ int main(int argc, char** argv) {
   write(dir / "carmen" / "radish.clf",
         "\3PARAM robot_front_laser_max 50 nohost 0\nPARAM robot_frontlaser_offset -0.04 nohost 0\n" + odom + flaser +
             "NEFF 12.5\nRLASER 2 1 1 0 0 0 0 0 0 100.15 bag 100.15\nTRUEPOS 1 2 3 4 5 6 1 h 1\n");
+}
 
+void seed_cdr(const fs::path& dir, const RosSamples& m) {
   // CDR blobs as rosbag2 stores them; the first byte picks the type in fuzz_cdr
   // (0 LaserScan, 1 Odometry, 2 TFMessage, 3 Imu).
-  namespace ros = slam::io::ros;
   const auto cdr_seed = [&](const std::string& name, char type, const ros::Message& m) {
     const auto b = ros::to_cdr(m);
     write(dir / "cdr" / name, std::string(1, type) + std::string(b.begin(), b.end()));
   };
-  ros::LaserScan cdr_scan;
-  cdr_scan.header.stamp = {1600000000, 5000};
-  cdr_scan.header.frame_id = "laser";
-  cdr_scan.angle_min = -1.5f;
-  cdr_scan.angle_increment = 0.5f;
-  cdr_scan.range_max = 30;
-  cdr_scan.ranges = {1, 2, 3, 4, 5, 6, 7};
-  cdr_scan.intensities = {9};
-  cdr_seed("scan", 0, cdr_scan);
-  ros::Odometry cdr_odom;
-  cdr_odom.header.frame_id = "odom";
-  cdr_odom.child_frame_id = "base_link";
-  cdr_odom.pose.position = {1, 2, 0};
-  cdr_odom.twist.linear.x = -0.3;
-  cdr_seed("odom", 1, cdr_odom);
-  ros::TFMessage cdr_tf;
-  cdr_tf.transforms.resize(2);
-  cdr_tf.transforms[0].header.frame_id = "odom";
-  cdr_tf.transforms[0].child_frame_id = "base_link";
-  cdr_tf.transforms[1].header.frame_id = "base_link";
-  cdr_tf.transforms[1].child_frame_id = "laser";
-  cdr_seed("tf", 2, cdr_tf);
-  ros::Imu cdr_imu;
-  cdr_imu.header.frame_id = "imu_link";
-  cdr_imu.angular_velocity.z = 0.1;
-  cdr_seed("imu", 3, cdr_imu);
+  cdr_seed("scan", 0, m.scan);
+  cdr_seed("odom", 1, m.odom);
+  cdr_seed("tf", 2, m.tf);
+  cdr_seed("imu", 3, m.imu);
+}
 
+void seed_bags(const fs::path& dir, const RosSamples& m) {
   // Bags of both kinds with one message of each type (a .db3 without its
   // metadata.yaml is read, as a recorder's unfinished bag is).
   const auto bag_seed = [&](const fs::path& path, slam::io::BagFormat format) {
     auto bag = slam::io::BagWriter::create(path.string(), format);
-    bag->write("/scan", 1600000000000005000, cdr_scan);
-    bag->write("/odom", 1600000000000006000, cdr_odom);
-    bag->write("/tf", 1600000000000007000, cdr_tf);
-    bag->write("/tf_static", 1600000000000000000, cdr_tf);
-    bag->write("/imu", 1600000000000008000, cdr_imu);
-    bag->write("/scan", 1600000000100005000, cdr_scan);
+    bag->write("/scan", 1600000000000005000, m.scan);
+    bag->write("/odom", 1600000000000006000, m.odom);
+    bag->write("/tf", 1600000000000007000, m.tf);
+    bag->write("/tf_static", 1600000000000000000, m.tf);
+    bag->write("/imu", 1600000000000008000, m.imu);
+    bag->write("/scan", 1600000000100005000, m.scan);
     bag->close();
   };
   bag_seed(dir / "bag" / "ros1.bag", slam::io::BagFormat::ros1);
@@ -156,6 +167,9 @@ int main(int argc, char** argv) {
   for (const auto& e : fs::directory_iterator(dir / "ros2_bag"))
     if (e.path().extension() == ".db3") fs::copy_file(e.path(), dir / "bag" / "ros2.bag");
   fs::remove_all(dir / "ros2_bag");
+}
+
+void write_dictionaries(const fs::path& dir) {
   write(dir / "bag.dict",
         "\"#ROSBAG V2.0\\x0a\"\n\"SQLite format 3\\x00\"\n\"op=\"\n\"topic=\"\n\"conn=\"\n\"time=\"\n"
         "\"chunk_pos=\"\n\"compression=\"\n\"none\"\n\"bz2\"\n\"lz4\"\n\"size=\"\n\"index_pos=\"\n"
@@ -168,6 +182,9 @@ int main(int argc, char** argv) {
         "\"FLASER \"\n\"RLASER \"\n\"ROBOTLASER1 \"\n\"ROBOTLASER2 \"\n\"ODOM \"\n\"PARAM \"\n\"NEFF \"\n"
         "\"robot_front_laser_max\"\n\"robot_rear_laser_max\"\n\"robot_frontlaser_offset\"\n\"# scan params\"\n"
         "\"range_max=\"\n\"static tf\"\n\"'laser',\"\n\"nan\"\n\"inf\"\n\"-1e308\"\n\"\\x0a\"\n\" 0 \"\n\" 180 \"\n");
+}
+
+void seed_png(const fs::path& dir) {
   // PNG frames as the RGB-D readers meet them: 16-bit grey disparity, 8-bit
   // colour, colour with alpha (the fast path declines it), small sizes.
   slam::io::DepthImage16 depth;
@@ -182,7 +199,9 @@ int main(int argc, char** argv) {
   slam::io::write_color_png((dir / "png" / "color.png").string(), color);
   const std::vector<std::uint8_t> alpha(24, 128);
   slam::io::write_color_png((dir / "png" / "color_alpha.png").string(), color, &alpha);
+}
 
+void seed_rawlog(const fs::path& dir) {
   // Rawlogs: both forms, plain and gzip.
   slam::io::SensorLog log;
   std::vector<mrpt::poses::CPose2D> poses;
@@ -218,6 +237,25 @@ int main(int argc, char** argv) {
         "\"mrpt::obs::CActionCollection\"\n\"mrpt::obs::CSensoryFrame\"\n\"mrpt::obs::CActionRobotMovement2D\"\n"
         "\"mrpt::obs::CObservation2DRangeScan\"\n\"mrpt::obs::CObservationOdometry\"\n\"mrpt::obs::CObservationIMU\"\n"
         "\"mrpt::poses::CPose2D\"\n\"\\x88\"\n\"\\xff\\xff\\xff\\x7f\"\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_seeds DIR\n");
+    return 2;
+  }
+  const fs::path dir = argv[1];
+  for (const char* sub : {"npy", "npz", "carmen", "cdr", "png", "rawlog", "bag"}) fs::create_directories(dir / sub);
+  seed_npz(dir, seed_npy(dir));
+  seed_carmen(dir);
+  const RosSamples samples = ros_samples();
+  seed_cdr(dir, samples);
+  seed_bags(dir, samples);
+  write_dictionaries(dir);
+  seed_png(dir);
+  seed_rawlog(dir);
   std::printf("make_seeds: wrote seeds under %s\n", dir.string().c_str());
   return 0;
 }
