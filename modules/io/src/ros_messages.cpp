@@ -3,7 +3,9 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
+#include <fastcdr/exceptions/NotEnoughMemoryException.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "slam/io/error.hpp"
@@ -169,12 +171,24 @@ MessageType message_type(const Message& m) {
 }
 
 std::vector<std::uint8_t> to_cdr(const Message& m) {
-  eprosima::fastcdr::FastBuffer buffer;  // grows as needed
-  Cdr c(buffer, Cdr::LITTLE_ENDIANNESS, Cdr::DDS_CDR);
-  c.serialize_encapsulation();
-  std::visit([&](const auto& msg) { put(c, msg); }, m);
-  const auto* p = reinterpret_cast<const std::uint8_t*>(buffer.getBuffer());
-  return std::vector<std::uint8_t>(p, p + c.getSerializedDataLength());
+  // Serialised into zeroed memory, so that CDR's alignment padding is zeros and
+  // a message always gives the same bytes: Fast-CDR's own growing buffer leaves
+  // the padding uninitialised (bag_convert's bags differed from run to run).
+  std::vector<char> bytes(4096);
+  while (true) {
+    std::fill(bytes.begin(), bytes.end(), 0);
+    eprosima::fastcdr::FastBuffer buffer(bytes.data(), bytes.size());
+    Cdr c(buffer, Cdr::LITTLE_ENDIANNESS, Cdr::DDS_CDR);
+    try {
+      c.serialize_encapsulation();
+      std::visit([&](const auto& msg) { put(c, msg); }, m);
+    } catch (const eprosima::fastcdr::exception::NotEnoughMemoryException&) {
+      bytes.resize(bytes.size() * 2);
+      continue;
+    }
+    const auto* p = reinterpret_cast<const std::uint8_t*>(bytes.data());
+    return std::vector<std::uint8_t>(p, p + c.getSerializedDataLength());
+  }
 }
 
 Message from_cdr(MessageType type, const std::uint8_t* data, std::size_t size, const std::string& where) {

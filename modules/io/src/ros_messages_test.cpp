@@ -83,6 +83,33 @@ TEST(RosMessages, CdrLayoutIsRos2s) {
   EXPECT_EQ(b.size(), 4u + 16u + 32u + 72u + 24u + 72u + 24u + 72u);
 }
 
+TEST(RosMessages, CdrPaddingIsZeroSoTheBytesAreDeterministic) {
+  // The Imu of CdrLayoutIsRos2s: 2 bytes of padding after the frame id "a\0"
+  // (to 4), then 4 more before the quaternion (to 8). Memory freed dirty first,
+  // so padding left uninitialised would likely show.
+  for (int k = 0; k < 8; ++k) {
+    std::vector<std::uint8_t> dirt(4096 << k, 0xAB);
+    ros::Imu imu;
+    imu.header.stamp = {7, 9};
+    imu.header.frame_id = "a";
+    imu.orientation.w = 1;
+    dirt.clear();
+    dirt.shrink_to_fit();
+    const auto b = ros::to_cdr(imu);
+    for (std::size_t i = 18; i < 24; ++i) EXPECT_EQ(b[i], 0) << "padding byte " << i;
+    EXPECT_EQ(b, ros::to_cdr(imu));
+  }
+  // A message larger than the first buffer grows it and still round-trips.
+  ros::LaserScan big;
+  big.header.frame_id = "laser";
+  big.ranges.assign(5000, 1.25f);
+  const auto b = ros::to_cdr(big);
+  EXPECT_GT(b.size(), 20000u);
+  const auto back = std::get<ros::LaserScan>(ros::from_cdr(ros::MessageType::laser_scan, b.data(), b.size(), "big"));
+  EXPECT_EQ(back.ranges.size(), 5000u);
+  EXPECT_EQ(back.ranges.back(), 1.25f);
+}
+
 TEST(RosMessages, BadCdrIsAnInputError) {
   const auto b = ros::to_cdr(sample_scan());
   for (std::size_t cut : {std::size_t(0), std::size_t(3), std::size_t(10), b.size() / 2, b.size() - 4}) {
