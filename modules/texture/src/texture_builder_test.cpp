@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "slam/io/error.hpp"
+#include "slam/io/png_decoder.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "synthetic_floor.hpp"
 #include "test_support.hpp"
@@ -23,9 +24,26 @@ io::GeoRef area() {
   return g;
 }
 
+// The frames the builder reads: the fast decoder gives exactly the pixels written.
+TEST(FrameDecoding, RenderedFrameDecodesExactly) {
+  const kinect::KinectModel k;
+  const auto f = test::render_floor(k, mrpt::poses::CPose3D(1.0, 2.0, 0.0, 0.7, 0.0, 0.0), test::tile_colour);
+  const auto dir = slam::test::temp_dir("texture_frames");
+  const auto dp = dir + "/frame_d.png", cp = dir + "/frame_c.png";
+  io::write_depth_png(dp, f.disparity);
+  io::write_color_png(cp, f.rgb);
+  io::DepthImage16 d;
+  io::ColorImage c;
+  ASSERT_TRUE(io::fast_read_depth_png(dp, d));
+  ASSERT_TRUE(io::fast_read_color_png(cp, c));
+  EXPECT_EQ(d.pixels, f.disparity.pixels);
+  EXPECT_EQ(c.rgb, f.rgb.rgb);
+  std::filesystem::remove_all(dir);
+}
+
 // Frames along a short path, written as PNGs like a recorded run.
 std::vector<FrameJob> write_run(const std::string& dir, int n) {
-  const KinectModel k;
+  const kinect::KinectModel k;
   std::vector<FrameJob> jobs;
   for (int f = 0; f < n; ++f) {
     FrameJob j;
