@@ -14,4 +14,4 @@ slam_warnings(slam_rbpf_slam)
 
 slam_test(rbpf_slam_test
   SOURCES src/grid_map_test.cpp src/map_evidence_test.cpp src/proposal_test.cpp src/resampling_test.cpp src/rbpf_slam_test.cpp
-  LIBS slam::rbpf_slam slam::parallel)
+  LIBS slam::rbpf_slam slam::parallel Eigen3::Eigen)

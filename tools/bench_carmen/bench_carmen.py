@@ -157,6 +157,10 @@ def main():
                        "processed": summary.get("slam", {}).get("updates", 0),
                        "particles": summary.get("slam", {}).get("particles", 0), "wall_s": wall,
                        "load_s": summary["stages"]["load_s"],
+                       "slam_s": summary["stages"].get("slam_s", 0.0),
+                       "refine_s": summary["stages"].get("refine_s", 0.0),
+                       "filter_stats": {k: summary.get("slam", {}).get(k) for k in
+                                        ("resample_count", "failed_matches", "ess_summary", "distinct_ancestors")},
                        "data_s": duration, "peak_rss_mib": summary["peak_rss_mib"],
                        "final": relation_metric(os.path.join(ours, "trajectory.tum"), rel, ev + ".json"),
                        "filter": relation_metric(os.path.join(ours, "trajectory_filter.tum"), rel,
@@ -165,6 +169,8 @@ def main():
                 if spec["laser_x"]:
                     row["laser_frame"] = relation_metric(os.path.join(ours, "trajectory.tum"), rel,
                                                          ev + "_laser.json", spec["laser_x"])
+                    row["filter_laser_frame"] = relation_metric(os.path.join(ours, "trajectory_filter.tum"), rel,
+                                                                ev + "_filter_laser.json", spec["laser_x"])
                 rows.append(row)
         if not a.no_mrpt:
             base = next((r for r in rows if r["set"] == name and not r.get("failed")), None)
@@ -211,6 +217,33 @@ def main():
             f"| {r.get('processed', '')} | {r['particles']} | {r['wall_s']:.1f} | {load} "
             f"| {r['scans'] / r['wall_s']:.0f} | {r['data_s'] / r['wall_s']:.0f} "
             f"| {r['peak_rss_mib']:.0f} | {fmt(r.get('final'))}{filt_t} | {fmr(r.get('final'))}{filt_r} | {ratio} |")
+    # The filter alone (trajectory_filter.tum, its stage's seconds) beside the refined result and MRPT.
+    lines += ["", "Filter alone beside the refined result (relation metric; FR079 also at the laser's pose):", "",
+              "| data set | tool | seed | filter trans m | filter rot deg | filter s | filter x real time "
+              "| refined trans m | refined rot deg | laser: filter / refined trans m | resamplings "
+              "| median ESS / N | ancestors 100 updates back |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r.get("failed"):
+            continue
+        f, fin, st = r.get("filter"), r.get("final"), r.get("filter_stats") or {}
+        if r["tool"] != "slam_app":
+            f = None
+        laser_cell = ""
+        if r.get("laser_frame"):
+            fl = r.get("filter_laser_frame")
+            laser_cell = f"{fl['trans_m']:.4f} / " if fl else "n/a / "
+            laser_cell += f"{r['laser_frame']['trans_m']:.4f}"
+        slam_s = r.get("slam_s")
+        ess = (st.get("ess_summary") or {}).get("median_fraction")
+        anc = (st.get("distinct_ancestors") or {}).get("100_updates_back")
+        lines.append(
+            f"| {r['set']} | {r['tool']} | {r.get('seed', '')} | {f['trans_m']:.4f} | {f['rot_deg']:.3f} "
+            if f else f"| {r['set']} | {r['tool']} | {r.get('seed', '')} | | ")
+        lines[-1] += (f"| {slam_s:.1f} | {r['data_s'] / slam_s:.0f} " if slam_s else "| | ") + \
+            (f"| {fin['trans_m']:.4f} | {fin['rot_deg']:.3f} " if fin else "| n/a | n/a ") + \
+            f"| {laser_cell} | {st.get('resample_count', '')} | " + \
+            (f"{ess:.2f}" if ess is not None else "") + f" | {anc if anc is not None else ''} |"
     laser = [r for r in rows if r.get("laser_frame")]
     if laser:
         # The relations may be given for the laser's pose rather than the body's (FR079: see README).

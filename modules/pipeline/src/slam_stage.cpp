@@ -23,6 +23,22 @@
 namespace slam::pipeline {
 namespace {
 
+// Summary of the effective sample size over the updates, as fractions of the particle count.
+Json ess_summary(std::vector<double> ess, std::size_t particles) {
+  Json j;
+  if (ess.empty() || particles == 0) return j;
+  const double n = static_cast<double>(particles);
+  double sum = 0;
+  std::size_t below_half = 0;
+  for (double e : ess) sum += e, below_half += e < 0.5 * n ? 1 : 0;
+  std::sort(ess.begin(), ess.end());
+  auto q = [&](double f) { return ess[static_cast<std::size_t>(f * static_cast<double>(ess.size() - 1))] / n; };
+  j["mean_fraction"] = sum / static_cast<double>(ess.size()) / n;
+  j["min_fraction"] = q(0), j["p10_fraction"] = q(0.1), j["median_fraction"] = q(0.5);
+  j["below_half_fraction"] = static_cast<double>(below_half) / static_cast<double>(ess.size());
+  return j;
+}
+
 Json filter_summary(const rbpf::RbpfSlam& slam, std::size_t out_of_order, const io::GeoRef& g) {
   const auto& st = slam.stats();
   Json j;
@@ -35,7 +51,13 @@ Json filter_summary(const rbpf::RbpfSlam& slam, std::size_t out_of_order, const 
   j["match_points_per_update"] = st.updates > 1 ? double(st.match_points) / double(st.updates - 1) : 0.0;
   j["refine_evaluations_per_match"] = st.matches ? double(st.refine_evaluations) / double(st.matches) : 0.0;
   j["resample_scans"] = st.resample_scans;
+  j["failed_matches"] = st.failed_matches;
   j["ess"] = st.ess;
+  j["ess_summary"] = ess_summary(st.ess, slam.particle_count());
+  // Distinct ancestors of the final particles 1, 10, 100 and 1000 updates back.
+  const std::vector<std::size_t> lags{1, 10, 100, 1000};
+  const auto anc = slam.distinct_ancestors(lags);
+  for (std::size_t k = 0; k < lags.size(); ++k) j["distinct_ancestors"][std::to_string(lags[k]) + "_updates_back"] = anc[k];
   j["stage_seconds"] = {{"predict", st.seconds.predict},
                         {"match", st.seconds.match},
                         {"weight", st.seconds.weight},

@@ -85,6 +85,13 @@ void GridMap::add_span(int cy, int cx0, int cx1, int delta, int lo, int hi) {
   }
 }
 
+void GridMap::set(int cx, int cy, std::int16_t value) {
+  if (at(cx, cy) == value) return;
+  reserve(cx, cy, cx, cy);
+  mutable_tile((cx >> kTileBits) - tx0_, (cy >> kTileBits) - ty0_)[((cy & (kTileSize - 1)) << kTileBits) |
+                                                                    (cx & (kTileSize - 1))] = value;
+}
+
 bool GridMap::bounds(int& cx0, int& cy0, int& cx1, int& cy1) const {
   int ax = ntx_, ay = nty_, bx = -1, by = -1;
   for (int y = 0; y < nty_; ++y)

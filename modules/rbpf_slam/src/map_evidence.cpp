@@ -1,5 +1,9 @@
 #include "map_evidence.hpp"
 
+#include <cmath>
+
+#include "slam/rbpf/map_update.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -59,6 +63,30 @@ void MapEvidence::evidence(const scan_matching::Point2* points, std::size_t n, d
     value[k] = v.value * scale_;
     dx[k] = v.du * grad;
     dy[k] = v.dv * grad;
+  }
+}
+
+HitMeanEvidence::HitMeanEvidence(const GridMap& map, const GridMap& means, double max_logodds, double sigma)
+    : map_(map), means_(means), inv_max_(1.0 / (GridMap::kScale * std::max(1e-3, max_logodds))),
+      inv_s2_(1.0 / (sigma * sigma)) {}
+
+void HitMeanEvidence::evidence(const scan_matching::Point2* points, std::size_t n, double* value, double* dx,
+                               double* dy) const {
+  const double res = map_.resolution(), inv_res = 1.0 / res;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int ci = floor_int(points[k].x * inv_res), cj = floor_int(points[k].y * inv_res);
+    double best = 0, gx = 0, gy = 0;
+    for (int j = cj - 1; j <= cj + 1; ++j)
+      for (int i = ci - 1; i <= ci + 1; ++i) {
+        const int l = map_.at(i, j);
+        if (l <= 0) continue;
+        double fx, fy;
+        unpack_hit_offset(means_.at(i, j), fx, fy);
+        const double ex = points[k].x - (i + 0.5 + fx) * res, ey = points[k].y - (j + 0.5 + fy) * res;
+        const double e = std::min(1.0, l * inv_max_) * std::exp(-0.5 * (ex * ex + ey * ey) * inv_s2_);
+        if (e > best) best = e, gx = -e * ex * inv_s2_, gy = -e * ey * inv_s2_;
+      }
+    value[k] = best, dx[k] = gx, dy[k] = gy;
   }
 }
 

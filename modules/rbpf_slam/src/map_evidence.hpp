@@ -24,4 +24,23 @@ class MapEvidence final : public scan_matching::Grid2D {
   double scale_;  // sixteenths -> evidence
 };
 
+/// The evidence of an end point from the cells' mean hit points (MapOptions::hit_means), as
+/// GMapping measures it: the best over the 3x3 cells around it of occupancy x
+/// exp(-d^2 / 2 sigma^2), occupancy = max(0, L) / L_max and d the distance to the cell's mean
+/// hit point. Sub-cell: a wall is where its end points fell, not at the centres of the cells
+/// they fell in.
+class HitMeanEvidence final : public scan_matching::Grid2D {
+ public:
+  HitMeanEvidence(const GridMap& map, const GridMap& means, double max_logodds, double sigma);
+  double resolution() const override { return map_.resolution(); }
+  void evidence(const scan_matching::Point2* points, std::size_t n, double* value, double* dx,
+                double* dy) const override;
+
+ private:
+  const GridMap& map_;
+  const GridMap& means_;
+  double inv_max_;  // 1 / (L_max in int16 units)
+  double inv_s2_;   // 1 / sigma^2
+};
+
 }  // namespace slam::rbpf

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "slam/rbpf/map_update.hpp"
+#include "slam/scan_matching/refiner.hpp"
+
 namespace slam::rbpf {
 namespace {
 
@@ -15,7 +18,7 @@ GridMap block() {
   return m;
 }
 
-double value_at(const MapEvidence& e, Point2 p, double* dx = nullptr, double* dy = nullptr) {
+double value_at(const scan_matching::Grid2D& e, Point2 p, double* dx = nullptr, double* dy = nullptr) {
   double v, gx, gy;
   e.evidence(&p, 1, &v, &gx, &gy);
   if (dx) *dx = gx, *dy = gy;
@@ -33,6 +36,55 @@ TEST(MapEvidence, CellCentresReadTheirNormalisedLogOdds) {
   EXPECT_NEAR(value_at(blurred, {21.5 * 0.05, 11.5 * 0.05}), 1.0, 1e-12);
   EXPECT_LT(value_at(blurred, {20.5 * 0.05, 10.5 * 0.05}), 0.6);
   EXPECT_GT(value_at(blurred, {19.5 * 0.05, 11.5 * 0.05}), 0.1);
+}
+
+TEST(HitMeans, PackingKeepsTheOffsetToAFewThousandthsOfACell) {
+  for (double fx : {-0.5, -0.23, 0.0, 0.31, 0.5})
+    for (double fy : {-0.49, 0.0, 0.17}) {
+      double gx, gy;
+      unpack_hit_offset(pack_hit_offset(fx, fy), gx, gy);
+      EXPECT_NEAR(gx, fx, 0.003);
+      EXPECT_NEAR(gy, fy, 0.003);
+    }
+  double gx, gy;
+  unpack_hit_offset(0, gx, gy);
+  EXPECT_EQ(gx, 0.0) << "an unwritten cell means its centre";
+  EXPECT_EQ(gy, 0.0);
+}
+
+// A straight wall at x = 1.012 m, 1.2 cm inside cell 20 (centre 1.025), seen four times from the origin.
+void wall_maps(GridMap& map, GridMap& means) {
+  ScanGeometry g;
+  for (double y = -0.5; y <= 0.5; y += 0.02) g.hits.push_back({1.012, y}), g.free_ends.push_back({0.96, y});
+  for (int k = 0; k < 4; ++k) insert_scan(map, &means, g, mrpt::poses::CPose2D(), MapOptions{});
+}
+
+TEST(HitMeanEvidence, PeaksWhereTheEndPointsFellNotAtTheCellCentres) {
+  GridMap map(0.05), means(0.05);
+  wall_maps(map, means);
+  const HitMeanEvidence sharp(map, means, MapOptions{}.max_logodds, 0.05);
+  double dx = 0, dy = 0;
+  const double at_wall = value_at(sharp, {1.012, 0.1}, &dx, &dy);
+  EXPECT_GT(at_wall, 0.85) << "along the wall within half a cell of a mean";
+
+  EXPECT_NEAR(dx, 0.0, 1.0);
+  EXPECT_LT(value_at(sharp, {1.025, 0.1}), at_wall - 0.02) << "the cell centre is 1.3 cm off the wall";
+  EXPECT_LT(value_at(sharp, {1.025, 0.1}, &dx, &dy), 1.0);
+  EXPECT_LT(dx, 0) << "the gradient points back towards the wall";
+  // Finite differences.
+  const Point2 p{1.03, 0.11};
+  const double v = value_at(sharp, p, &dx, &dy), h = 1e-7;
+  EXPECT_NEAR(dx, (value_at(sharp, {p.x + h, p.y}) - v) / h, 1e-3);
+  EXPECT_NEAR(dy, (value_at(sharp, {p.x, p.y + h}) - v) / h, 1e-3);
+  // Refining a scan of the wall from 2 cm off puts it back within 2 mm; the blurred cell
+  // evidence knows the wall only to its cell.
+  std::vector<Point2> scan;
+  for (double y = -0.4; y <= 0.4; y += 0.05) scan.push_back({1.012, y});
+  scan_matching::RefineSettings s;
+  s.residual_sigma = 0.3;
+  const scan_matching::PosePrior none{};
+  const auto fit = scan_matching::refine_pose(sharp, scan, mrpt::poses::CPose2D(0.02, 0, 0), none, s);
+  EXPECT_NEAR(fit.pose.x(), 0.0, 0.002);
 }
 
 TEST(MapEvidence, GradientMatchesFiniteDifferences) {

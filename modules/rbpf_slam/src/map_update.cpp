@@ -77,7 +77,43 @@ void add_hits(GridMap& map, const std::vector<Vertex>& cells, int delta, int lo,
 
 }  // namespace
 
+std::int16_t pack_hit_offset(double fx, double fy) {
+  const int qx = static_cast<int>(std::lround(std::clamp(fx, -0.5, 0.5) * 254));
+  const int qy = static_cast<int>(std::lround(std::clamp(fy, -0.5, 0.5) * 254));
+  return static_cast<std::int16_t>(static_cast<std::uint16_t>((qx & 0xff) | ((qy & 0xff) << 8)));
+}
+
+void unpack_hit_offset(std::int16_t v, double& fx, double& fy) {
+  const auto u = static_cast<std::uint16_t>(v);
+  fx = static_cast<std::int8_t>(u & 0xff) / 254.0;
+  fy = static_cast<std::int8_t>(u >> 8) / 254.0;
+}
+
+namespace {
+
+/// Running mean of the end points in each hit cell; `map` is read before the hits are added.
+void record_hit_means(const GridMap& map, GridMap& means, const std::vector<Vertex>& cells) {
+  constexpr double kWeight = 0.25;
+  for (const auto& [u, w] : cells) {
+    const int cx = floor_int(u), cy = floor_int(w);
+    double fx = u - cx - 0.5, fy = w - cy - 0.5;
+    if (map.at(cx, cy) > 0) {
+      double mx, my;
+      unpack_hit_offset(means.at(cx, cy), mx, my);
+      fx = mx + kWeight * (fx - mx), fy = my + kWeight * (fy - my);
+    }
+    means.set(cx, cy, pack_hit_offset(fx, fy));
+  }
+}
+
+}  // namespace
+
 void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPose2D& pose, const MapOptions& o) {
+  insert_scan(map, nullptr, scan, pose, o);
+}
+
+void insert_scan(GridMap& map, GridMap* hit_means, const ScanGeometry& scan, const mrpt::poses::CPose2D& pose,
+                 const MapOptions& o) {
   const double inv_res = 1.0 / map.resolution();
   const double c = std::cos(pose.phi()), s = std::sin(pose.phi());
   // Body point -> world, in cell units.
@@ -105,6 +141,7 @@ void insert_scan(GridMap& map, const ScanGeometry& scan, const mrpt::poses::CPos
   map.reserve(floor_int(ux0) - 1, floor_int(uy0) - 1, floor_int(ux1) + 1, floor_int(uy1) + 1);
   const int row0 = ceil_int(uy0 - 0.5), row1 = ceil_int(uy1 - 0.5);
   if (miss != 0 && poly.size() >= 3 && row1 > row0) fill_polygon(map, poly, row0, row1, miss, lo, hi);
+  if (hit_means) record_hit_means(map, *hit_means, hits);
   add_hits(map, hits, hit, lo, hi);
 }
 

@@ -104,7 +104,7 @@ GridPeak grid_peak(const GridMap& map, const std::vector<Point2>& points, const 
 
 Proposal ProposalMatcher::match(const GridMap& map, const std::vector<Point2>& points,
                                 const mrpt::poses::CPose2D& predicted, double sigma_xy, double sigma_theta,
-                                double temperature) const {
+                                double temperature, const GridMap* hit_means) const {
   const int R = radius_;
   // A fully occupied cell (the clamp) scores beam_gain.
   const double gain = options_.beam_gain / (GridMap::kScale * max_logodds_) / std::max(1e-9, temperature);
@@ -129,15 +129,113 @@ Proposal ProposalMatcher::match(const GridMap& map, const std::vector<Point2>& p
   const double wxy = (R + 1) * resolution_, wth = (theta_steps_ + 1) * options_.theta_step + 1e-3;
   s.lower = {predicted.x() - wxy, predicted.y() - wxy, predicted.phi() - wth};
   s.upper = {predicted.x() + wxy, predicted.y() + wxy, predicted.phi() + wth};
-  const auto fit = scan_matching::refine_pose(MapEvidence(map, options_.blur, max_logodds_), points, r.best, prior, s);
+  const MapEvidence blurred(map, options_.blur, max_logodds_);
+  const HitMeanEvidence sharp(map, hit_means ? *hit_means : map, max_logodds_, options_.hit_sigma);
+  const scan_matching::Grid2D& evidence = hit_means ? static_cast<const scan_matching::Grid2D&>(sharp) : blurred;
+  const auto fit = scan_matching::refine_pose(evidence, points, r.best, prior, s);
   const Eigen::Matrix3d cov = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(fit.information.data()).inverse();
+  const Eigen::Matrix3d spread = options_.proposal_scale * cov;
   r.mean = fit.pose;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r.cov[i * 3 + j] = cov(i, j);
+    for (int j = 0; j < 3; ++j) r.cov[i * 3 + j] = spread(i, j);
   // log of integral(likelihood x normalised prior), Laplace approximation.
   r.log_normalizer = -fit.cost + 0.5 * std::log(cov.determinant()) +
                      0.5 * std::log(prior.information_xy * prior.information_xy * prior.information_phi);
   r.evaluations = fit.evaluations;
+  return r;
+}
+
+namespace {
+
+/// -sum (1 - E)^2 / (2 sigma^2) of the points placed at `pose`.
+double scan_log_likelihood(const scan_matching::Grid2D& evidence, const std::vector<Point2>& points,
+                           const mrpt::poses::CPose2D& pose, double sigma) {
+  thread_local std::vector<Point2> world;
+  thread_local std::vector<double> value, dx, dy;
+  const std::size_t n = points.size();
+  world.resize(n), value.resize(n), dx.resize(n), dy.resize(n);
+  const double c = std::cos(pose.phi()), s = std::sin(pose.phi());
+  for (std::size_t k = 0; k < n; ++k)
+    world[k] = {pose.x() + c * points[k].x - s * points[k].y, pose.y() + s * points[k].x + c * points[k].y};
+  evidence.evidence(world.data(), n, value.data(), dx.data(), dy.data());
+  double sum = 0;
+  for (std::size_t k = 0; k < n; ++k) sum += (1 - value[k]) * (1 - value[k]);
+  return -0.5 * sum / (sigma * sigma);
+}
+
+}  // namespace
+
+double ProposalMatcher::log_likelihood(const GridMap& map, const std::vector<Point2>& points,
+                                       const mrpt::poses::CPose2D& pose, const GridMap* hit_means) const {
+  if (hit_means)
+    return scan_log_likelihood(HitMeanEvidence(map, *hit_means, max_logodds_, options_.hit_sigma), points, pose,
+                               options_.beam_sigma);
+  return scan_log_likelihood(MapEvidence(map, options_.blur, max_logodds_), points, pose, options_.beam_sigma);
+}
+
+Proposal ProposalMatcher::match_sampled(const GridMap& map, const std::vector<Point2>& points,
+                                        const mrpt::poses::CPose2D& predicted, double sigma_xy,
+                                        double sigma_theta, const GridMap* hit_means) const {
+  const int R = radius_;
+  const double gain = options_.beam_gain / (GridMap::kScale * max_logodds_);
+  const double wxy = (R + 1) * resolution_, wth = (theta_steps_ + 1) * options_.theta_step + 1e-3;
+  // The match sees no motion prior (it would drag the match back towards odometry); a prior as
+  // wide as the window only breaks ties, e.g. along a corridor's axis, towards the prediction.
+  const GridPeak peak = grid_peak(map, points, predicted, options_, R, theta_steps_, gain, 1.0 / (2 * wxy * wxy),
+                                  1.0 / (2 * wth * wth));
+  Proposal r;
+  r.best = mrpt::poses::CPose2D(predicted.x() + (peak.i - R) * resolution_, predicted.y() + (peak.j - R) * resolution_,
+                                predicted.phi() + (peak.t - theta_steps_) * options_.theta_step);
+  r.best_log_likelihood = peak.log_likelihood;
+  const MapEvidence blurred(map, options_.blur, max_logodds_);
+  const HitMeanEvidence sharp(map, hit_means ? *hit_means : map, max_logodds_, options_.hit_sigma);
+  const scan_matching::Grid2D& evidence = hit_means ? static_cast<const scan_matching::Grid2D&>(sharp) : blurred;
+  scan_matching::RefineSettings s;
+  s.iterations = options_.refine_iterations;
+  s.residual_sigma = options_.beam_sigma;
+  s.tolerance_xy = 0.01 * resolution_;
+  s.lower = {predicted.x() - wxy, predicted.y() - wxy, predicted.phi() - wth};
+  s.upper = {predicted.x() + wxy, predicted.y() + wxy, predicted.phi() + wth};
+  const scan_matching::PosePrior weak{predicted, 1 / (wxy * wxy), 1 / (wth * wth)};
+  const auto fit = scan_matching::refine_pose(evidence, points, r.best, weak, s);
+  r.evaluations = fit.evaluations;
+  r.mean = fit.pose;
+  r.matched = !points.empty() && fit.score >= options_.min_score;
+  if (!r.matched) return r;
+
+  // Likelihood x motion prior at the 27 poses around the match (offsets from it, so no heading wraps).
+  const double ixy = 1 / (sigma_xy * sigma_xy), ith = 1 / (sigma_theta * sigma_theta);
+  std::array<Eigen::Vector3d, 27> offset;
+  std::array<double, 27> l;
+  double top = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 27; ++k) {
+    offset[k] = {(k % 3 - 1) * options_.sample_xy, (k / 3 % 3 - 1) * options_.sample_xy,
+                 (k / 9 - 1) * options_.sample_theta};
+    const mrpt::poses::CPose2D pose(fit.pose.x() + offset[k][0], fit.pose.y() + offset[k][1],
+                                    fit.pose.phi() + offset[k][2]);
+    const double ex = pose.x() - predicted.x(), ey = pose.y() - predicted.y();
+    const double eth = std::remainder(pose.phi() - predicted.phi(), 2 * M_PI);
+    l[k] = scan_log_likelihood(evidence, points, pose, options_.beam_sigma) -
+           0.5 * ((ex * ex + ey * ey) * ixy + eth * eth * ith);
+    top = std::max(top, l[k]);
+  }
+  double sum = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 27; ++k) sum += std::exp(l[k] - top), mean += std::exp(l[k] - top) * offset[k];
+  mean /= sum;
+  // Floor: a quarter of the spacing, so a likelihood sharper than the spacing still gives a proper Gaussian.
+  Eigen::Matrix3d cov = Eigen::Vector3d(std::pow(options_.sample_xy / 4, 2), std::pow(options_.sample_xy / 4, 2),
+                                        std::pow(options_.sample_theta / 4, 2)).asDiagonal();
+  for (int k = 0; k < 27; ++k) {
+    const Eigen::Vector3d d = offset[k] - mean;
+    cov += std::exp(l[k] - top) / sum * d * d.transpose();
+  }
+  cov *= options_.proposal_scale;
+  r.mean = mrpt::poses::CPose2D(fit.pose.x() + mean[0], fit.pose.y() + mean[1], fit.pose.phi() + mean[2]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.cov[i * 3 + j] = cov(i, j);
+  r.log_normalizer = top + std::log(sum);
+  r.evaluations += 27;
   return r;
 }
 

@@ -24,6 +24,9 @@ void check(const RbpfOptions& o) {
   if (o.map.max_logodds * GridMap::kScale > 32000 || o.map.min_logodds * GridMap::kScale < -32000)
     bad("log-odds clamps must lie within +-320");
   if (o.match.theta_step < 0 || o.match.search_theta < 0 || o.match.search_xy < 0) bad("search windows must be >= 0");
+  if (o.proposal != "laplace" && o.proposal != "sampled") bad("proposal must be laplace or sampled");
+  if (!(o.match.proposal_scale > 0)) bad("proposal_scale must be > 0");
+  if (!(o.match.sample_xy > 0) || !(o.match.sample_theta > 0)) bad("sample_xy and sample_theta must be > 0");
   if (o.online_estimate != "best" && o.online_estimate != "mean") bad("online_estimate must be best or mean");
   resampling_method(o.resampling);
 }
@@ -34,8 +37,24 @@ RbpfSlam::RbpfSlam(const RbpfOptions& options, const odometry::MotionNoise& nois
     : options_(options),
       noise_(noise),
       matcher_(options.match, options.map),
-      shared_map_(options.map.resolution) {
+      shared_map_(options.map.resolution),
+      shared_hit_means_(options.map.resolution) {
   check(options_);
+}
+
+std::vector<std::size_t> RbpfSlam::distinct_ancestors(const std::vector<std::size_t>& lags) const {
+  std::vector<std::size_t> out;
+  for (std::size_t lag : lags) {
+    std::vector<const PathNode*> at;
+    for (const auto& p : particles_) {
+      const PathNode* n = p.path.get();
+      for (std::size_t k = 0; k < lag && n && n->parent; ++k) n = n->parent.get();
+      at.push_back(n);
+    }
+    std::sort(at.begin(), at.end());
+    out.push_back(static_cast<std::size_t>(std::unique(at.begin(), at.end()) - at.begin()));
+  }
+  return out;
 }
 
 void RbpfSlam::start_from(const GridMap& map, const mrpt::poses::CPose2D& pose) {
@@ -59,11 +78,14 @@ void RbpfSlam::initialise(const ScanInput& in, const ScanGeometry& scan) {
   GridMap first = initial_map_ ? *initial_map_ : GridMap(options_.map.resolution);
   const mrpt::poses::CPose2D start = initial_map_ ? initial_pose_ : in.odometry;
   initial_map_.reset();
-  insert_scan(first, scan, start, options_.map);
+  // A saved map has no mean hit points: its cells' centres stand in until new hits arrive.
+  GridMap means(options_.map.resolution);
+  insert_scan(first, options_.map.hit_means ? &means : nullptr, scan, start, options_.map);
   const auto node = std::make_shared<const PathNode>(PathNode{0, start, nullptr});
+  const GridMap empty(options_.map.resolution);
   particles_.assign(static_cast<std::size_t>(options_.particles),
-                    Particle{start, 0.0, options_.single_map ? GridMap(options_.map.resolution) : first, node});
-  if (options_.single_map) shared_map_ = first;
+                    Particle{start, 0.0, options_.single_map ? empty : first, options_.single_map ? empty : means, node});
+  if (options_.single_map) shared_map_ = first, shared_hit_means_ = means;
   odometry_at_update_ = in.odometry;
   stats_.updates = 1;
 }
@@ -138,14 +160,31 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
                        std::uint64_t update_index) {
   // Scan-matched proposal and weights, one independent random stream per particle.
   evaluations_.assign(particles_.size(), 0);
+  failed_.assign(particles_.size(), 0);
   parallel::for_each(particles_.size(), [&](std::size_t i) {
     Particle& p = particles_[i];
     std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
     const GridMap& map = options_.single_map ? shared_map_ : p.map;
+    const GridMap* means =
+        options_.map.hit_means ? (options_.single_map ? &shared_hit_means_ : &p.hit_means) : nullptr;
     if (points.empty()) return;  // nothing to match: odometry only
-    if (options_.improved_proposal) {
+    if (options_.improved_proposal && options_.proposal == "sampled") {
+      const Proposal m = matcher_.match_sampled(map, points, p.pose, sigma_xy, sigma_th, means);
+      evaluations_[i] = m.evaluations;
+      if (m.matched) {
+        p.pose = ProposalMatcher::sample(m, rng);
+        p.log_weight += m.log_normalizer / options_.temperature;
+        return;
+      }
+      // The match failed: the motion model proposes, the likelihood weights.
+      failed_[i] = 1;
+      std::normal_distribution<double> n01(0.0, 1.0);
+      p.pose = mrpt::poses::CPose2D(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
+                                    p.pose.phi() + sigma_th * n01(rng));
+      p.log_weight += matcher_.log_likelihood(map, points, p.pose, means) / options_.temperature;
+    } else if (options_.improved_proposal) {
       // The proposal uses the full likelihood; only the weights are tempered.
-      const Proposal m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0);
+      const Proposal m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0, means);
       p.pose = ProposalMatcher::sample(m, rng);
       p.log_weight += m.log_normalizer / options_.temperature;
       evaluations_[i] = m.evaluations;
@@ -154,7 +193,7 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
       std::normal_distribution<double> n01(0.0, 1.0);
       const mrpt::poses::CPose2D noisy(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
                                        p.pose.phi() + sigma_th * n01(rng));
-      const Proposal m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0);
+      const Proposal m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0, means);
       p.pose = m.best;
       p.log_weight += m.best_log_likelihood / options_.temperature;
       evaluations_[i] = m.evaluations;
@@ -164,6 +203,7 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
     stats_.matches += particles_.size();
     stats_.match_points += points.size();
     for (int e : evaluations_) stats_.refine_evaluations += static_cast<std::size_t>(e);
+    for (char f : failed_) stats_.failed_matches += static_cast<std::size_t>(f);
   }
 }
 
@@ -181,10 +221,13 @@ void RbpfSlam::resample_particles(const std::vector<double>& weights, std::uint6
 
 void RbpfSlam::integrate(const ScanGeometry& scan, std::size_t scan_index) {
   if (options_.single_map) {
-    insert_scan(shared_map_, scan, particles_[best_particle()].pose, options_.map);
+    insert_scan(shared_map_, options_.map.hit_means ? &shared_hit_means_ : nullptr, scan,
+                particles_[best_particle()].pose, options_.map);
   } else {
-    parallel::for_each(particles_.size(),
-                       [&](std::size_t i) { insert_scan(particles_[i].map, scan, particles_[i].pose, options_.map); });
+    parallel::for_each(particles_.size(), [&](std::size_t i) {
+      Particle& p = particles_[i];
+      insert_scan(p.map, options_.map.hit_means ? &p.hit_means : nullptr, scan, p.pose, options_.map);
+    });
   }
   for (auto& p : particles_) p.path = std::make_shared<const PathNode>(PathNode{scan_index, p.pose, p.path});
 }
@@ -238,11 +281,13 @@ std::vector<odometry::TimedPose> RbpfSlam::best_trajectory() const {
 
 std::size_t RbpfSlam::map_memory_bytes() const {
   std::vector<const GridMap::Tile*> tiles;
-  std::size_t tables = shared_map_.table_bytes();
+  std::size_t tables = shared_map_.table_bytes() + shared_hit_means_.table_bytes();
   shared_map_.collect_tiles(tiles);
+  shared_hit_means_.collect_tiles(tiles);
   for (const auto& p : particles_) {
     p.map.collect_tiles(tiles);
-    tables += p.map.table_bytes();
+    p.hit_means.collect_tiles(tiles);
+    tables += p.map.table_bytes() + p.hit_means.table_bytes();
   }
   std::sort(tiles.begin(), tiles.end());
   tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());

@@ -96,6 +96,72 @@ TEST(RbpfSlam, RecoversAKnownOdometryOffset) {
   EXPECT_LT(sum / seeds, 0.6);
 }
 
+TEST(RbpfSlam, SampledProposalOnHitMeansTakesBackAnOdometryJump) {
+  // The jump of RecoversAKnownOdometryOffset, where the Laplace proposal on blurred cells ends
+  // 2-4.6 cm off: matched on the scan alone against the cells' mean hit points, the filter
+  // takes back most of the 7.2 cm.
+  auto truth = test::loop_path();
+  truth.resize(120);
+  const CPose2D offset(0.06, -0.04, 0.03);
+  odometry::MotionNoise noise;
+  noise.xy_per_m = noise.theta_per_m = 0.3;
+  double sum = 0;
+  const int seeds = 3;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    RbpfOptions o = small_options();
+    o.seed = static_cast<unsigned long long>(seed);
+    o.proposal = "sampled";
+    o.map.hit_means = true;
+    const auto r = run_filter(o, noise, truth, [&](std::size_t k, const CPose2D& t, const auto&) {
+      return k >= 40 ? t + offset : t;
+    });
+    const CPose2D end_error = r.estimate.back() - r.truth.back();
+    const double e = std::hypot(end_error.x(), end_error.y());
+    EXPECT_LT(e, 0.04) << "seed " << seed << " " << end_error;
+    EXPECT_LT(std::abs(end_error.phi()), 0.012) << "seed " << seed << " " << end_error;
+    EXPECT_EQ(r.stats.failed_matches, 0u);
+    sum += e;
+  }
+  EXPECT_LT(sum / seeds, 0.025);
+}
+
+TEST(RbpfSlam, SampledProposalSmallLoopBeatsDeadReckoningTenfold) {
+  auto truth = test::loop_path();
+  RbpfOptions o = small_options();
+  o.particles = 20;
+  o.proposal = "sampled";
+  o.temperature = 100;
+  const auto r = run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(7));
+  const double dr = rmse(r.odometry, r.truth), slam = rmse(r.estimate, r.truth);
+  EXPECT_GT(dr, 0.2);
+  EXPECT_LT(slam * 10, dr) << "slam " << slam << " m, dead reckoning " << dr << " m";
+  EXPECT_LT(slam, 0.05);
+}
+
+TEST(RbpfSlam, DistinctAncestorsCountTheSurvivingHistories) {
+  auto truth = test::loop_path();
+  truth.resize(100);
+  const auto world = test::synthetic_room();
+  for (double threshold : {0.0, 2.0}) {  // never / at every update
+    RbpfOptions o = small_options();
+    o.resample_threshold = threshold;
+    RbpfSlam slam(o, odometry::MotionNoise{});
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      slam.process({0.1 * k, truth[k], test::synthetic_scan(world, truth[k])});
+    ASSERT_GT(slam.stats().updates, 20u);
+    const auto a = slam.distinct_ancestors({1, 10, 100000});
+    EXPECT_EQ(a[2], 1u) << "beyond the first update all share the root";
+    if (threshold == 0.0) {
+      EXPECT_EQ(a[0], 10u);
+      EXPECT_EQ(a[1], 10u);
+      EXPECT_TRUE(slam.stats().resample_scans.empty());
+    } else {
+      EXPECT_LT(a[1], 10u) << "resampling at every update merges histories";
+      EXPECT_LE(a[1], a[0]);
+    }
+  }
+}
+
 TEST(RbpfSlam, SmallLoopBeatsDeadReckoningTenfold) {
   auto truth = test::loop_path();
   RbpfOptions o = small_options();

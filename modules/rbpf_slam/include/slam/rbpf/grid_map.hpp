@@ -57,6 +57,8 @@ class GridMap {
   /// Adds delta to cells cx0..cx1-1 of row cy, clamped to [lo, hi].
   void add_span(int cy, int cx0, int cx1, int delta, int lo, int hi);
   void add(int cx, int cy, int delta, int lo, int hi) { add_span(cy, cx, cx + 1, delta, lo, hi); }
+  /// Sets one cell (a shared tile is copied only if the value changes).
+  void set(int cx, int cy, std::int16_t value);
 
   /// Cell bounds of the allocated tiles (inclusive-exclusive); empty if none.
   bool bounds(int& cx0, int& cy0, int& cx1, int& cy1) const;

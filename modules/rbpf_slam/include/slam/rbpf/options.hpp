@@ -11,6 +11,7 @@ struct MapOptions {
   double min_logodds = -2.0, max_logodds = 3.5;
   double min_range = 0.1, max_range = 30.0;
   double invalid_clear_range = 0.0, max_clear_range = 0.0;
+  bool hit_means = false;
 };
 
 /// Correlation scan matcher over a grid of (dx, dy, dtheta) offsets, then refinement.
@@ -23,6 +24,11 @@ struct MatchOptions {
   double beam_gain = 1.0;
   int refine_iterations = 3;
   double beam_sigma = 0.3;
+  // proposal = sampled (GMapping's recipe), see RbpfOptions::proposal.
+  double sample_xy = 0.01, sample_theta = 0.003;
+  double min_score = 0.05;
+  double proposal_scale = 1.0;
+  double hit_sigma = 0.05;
 };
 
 struct RbpfOptions {
@@ -31,6 +37,7 @@ struct RbpfOptions {
   bool single_map = false;
   double update_distance = 0.1, update_angle = 0.05;
   bool improved_proposal = true;
+  std::string proposal = "laplace";
   double temperature = 10.0;
   double resample_threshold = 0.5;
   std::string resampling = "systematic";
@@ -51,6 +58,7 @@ void declare_options(Keys& k, MapOptions& o) {
   k.add("min_range", o.min_range, "Shorter returns are invalid (m).");
   k.add("max_range", o.max_range, "Longer returns clear free space up to here but add no hit (m).");
   k.add("invalid_clear_range", o.invalid_clear_range, "Invalid / no-return beams clear free space this far (m); 0 = not at all.");
+  k.add("hit_means", o.hit_means, "Keep each occupied cell's mean beam end point (as GMapping does), in a second copy-on-write grid: the matcher's refinement measures end points to it rather than to blurred cell centres, which places walls finer than a cell.");
   k.add("max_clear_range", o.max_clear_range, "No beam clears free space farther than this (m); 0 = up to max_range. Scan matching reads only occupied cells, so this trades far free space in the map image for map-update time.");
 }
 
@@ -66,6 +74,11 @@ void declare_options(Keys& k, MatchOptions& o) {
   k.add("beam_gain", o.beam_gain, "Grid stage: log-likelihood of a beam ending in an occupied cell.");
   k.add("refine_iterations", o.refine_iterations, "Gauss-Newton refinement steps below one cell (0 = grid only).");
   k.add("beam_sigma", o.beam_sigma, "Refinement: std of (1 - evidence) per end point; smaller = sharper likelihood.");
+  k.add("sample_xy", o.sample_xy, "proposal = sampled: spacing (m) of the 3x3x3 poses around the match where likelihood x motion prior is evaluated.");
+  k.add("sample_theta", o.sample_theta, "proposal = sampled: their heading spacing (rad).");
+  k.add("hit_sigma", o.hit_sigma, "With hit_means: evidence of an end point = occupancy x exp(-d^2 / 2 hit_sigma^2), d its distance to the nearest mean hit point of the 3x3 cells around it (m).");
+  k.add("proposal_scale", o.proposal_scale, "The proposal's covariance times this: the beams are not independent, so the scan's curvature overstates what it knows; > 1 spreads the particles.");
+  k.add("min_score", o.min_score, "proposal = sampled: a match whose mean evidence is below this failed; the particle follows the motion model.");
 }
 
 template <class Keys>
@@ -76,6 +89,10 @@ void declare_options(Keys& k, RbpfOptions& o) {
   k.add("update_distance", o.update_distance, "Odometry travel (m) before a filter update (pure odometry in between).");
   k.add("update_angle", o.update_angle, "Odometry rotation (rad) before a filter update.");
   k.add("improved_proposal", o.improved_proposal, "Sample from the Gaussian fitted to the scan-match surface (else jump to its best offset).");
+  k.choice("proposal", o.proposal, {"laplace", "sampled"},
+           "With improved_proposal: laplace = match with the motion prior, Gaussian from the curvature at the optimum; "
+           "sampled = Grisetti et al. 2007 (GMapping): match on the scan alone, Gaussian and weight from likelihood x "
+           "motion prior at 27 poses around the match, motion model where the match fails.");
   k.add("temperature", o.temperature, "Weights use log-likelihood / temperature (the proposal the full one): one bad scan cannot collapse the filter.");
   k.add("resample_threshold", o.resample_threshold, "Resample when ESS < this fraction of the particles.");
   k.choice("resampling", o.resampling, {"systematic", "stratified"}, "Resampling scheme.");

@@ -22,6 +22,7 @@ struct Proposal {
   std::array<double, 9> cov{};  ///< 3x3 covariance (x, y, theta), row-major
   double log_normalizer = 0;  ///< log of integral(likelihood x prior) (Laplace): the improved-proposal weight
   int evaluations = 0;        ///< refinement cost evaluations (each one pass over the points)
+  bool matched = true;        ///< match_sampled: the match succeeded (mean evidence >= min_score)
 };
 
 /// Correlates a scan's end points with a map over a grid of (dx, dy, dtheta)
@@ -36,10 +37,24 @@ class ProposalMatcher {
   ProposalMatcher(const MatchOptions& options, const MapOptions& map);
 
   /// sigma_xy / sigma_theta: the motion prior's standard deviations around
-  /// `predicted`; temperature divides the grid stage's log-likelihood.
+  /// `predicted`; temperature divides the grid stage's log-likelihood. `hit_means`
+  /// (MapOptions::hit_means): the refinement reads the cells' mean hit points.
   Proposal match(const GridMap& map, const std::vector<scan_matching::Point2>& points,
                  const mrpt::poses::CPose2D& predicted, double sigma_xy, double sigma_theta,
-                 double temperature) const;
+                 double temperature, const GridMap* hit_means = nullptr) const;
+
+  /// Grisetti et al. 2007 (GMapping): matches on the scan alone from `predicted` (a prior as wide
+  /// as the window only breaks ties), then evaluates likelihood x motion prior N(predicted,
+  /// sigma) at the 3x3x3 poses sample_xy / sample_theta around the match: their weighted mean and
+  /// covariance are the proposal, log of their sum the weight. matched = false when the match's
+  /// mean evidence is below min_score (the caller falls back on the motion model).
+  Proposal match_sampled(const GridMap& map, const std::vector<scan_matching::Point2>& points,
+                         const mrpt::poses::CPose2D& predicted, double sigma_xy, double sigma_theta,
+                         const GridMap* hit_means = nullptr) const;
+
+  /// Log-likelihood of the scan at `pose`: -sum (1 - E)^2 / (2 beam_sigma^2), E the map's evidence.
+  double log_likelihood(const GridMap& map, const std::vector<scan_matching::Point2>& points,
+                        const mrpt::poses::CPose2D& pose, const GridMap* hit_means = nullptr) const;
 
   /// Draws a pose from the fitted Gaussian N(mean, cov).
   static mrpt::poses::CPose2D sample(const Proposal& p, std::mt19937_64& rng);

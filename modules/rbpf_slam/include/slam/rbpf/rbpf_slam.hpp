@@ -36,6 +36,7 @@ struct FilterStats {
   std::size_t matches = 0;              ///< scan matches run (particles x updates)
   std::size_t match_points = 0;         ///< end points used by the matcher, summed over updates
   std::size_t refine_evaluations = 0;   ///< refinement cost evaluations, summed over all matches
+  std::size_t failed_matches = 0;       ///< proposal = sampled: matches that fell back on the motion model
   StageSeconds seconds;
 };
 
@@ -70,6 +71,9 @@ class RbpfSlam {
   /// The particle set as an MRPT pose PDF (poses and log-weights).
   mrpt::poses::CPosePDFParticles particles() const;
   const FilterStats& stats() const { return stats_; }
+  /// For each lag: how many distinct poses the particles' histories hold that many updates back
+  /// (1 = the set has collapsed onto one ancestor there; the particle count = no resampling since).
+  std::vector<std::size_t> distinct_ancestors(const std::vector<std::size_t>& lags) const;
   /// Memory of all particles' maps now: distinct tiles (shared ones counted
   /// once) plus every map's tile-pointer table.
   std::size_t map_memory_bytes() const;
@@ -89,7 +93,8 @@ class RbpfSlam {
   struct Particle {
     mrpt::poses::CPose2D pose;
     double log_weight = 0;
-    GridMap map;  // unused in single_map mode
+    GridMap map;        // unused in single_map mode
+    GridMap hit_means;  // MapOptions::hit_means; empty otherwise
     std::shared_ptr<const PathNode> path;
   };
 
@@ -107,6 +112,7 @@ class RbpfSlam {
   ProposalMatcher matcher_;
   std::vector<Particle> particles_;
   GridMap shared_map_;  // single_map mode
+  GridMap shared_hit_means_;
   std::shared_ptr<const GridMap> initial_map_;  // start_from
   mrpt::poses::CPose2D initial_pose_;
   std::vector<double> stamps_;
@@ -115,6 +121,7 @@ class RbpfSlam {
   std::vector<odometry::TimedPose> online_;
   FilterStats stats_;
   std::vector<int> evaluations_;  // per particle, this update
+  std::vector<char> failed_;      // per particle, this update: the match failed
 };
 
 }  // namespace slam::rbpf
