@@ -173,6 +173,48 @@ double ProposalMatcher::log_likelihood(const GridMap& map, const std::vector<Poi
   return scan_log_likelihood(MapEvidence(map, options_.blur, max_logodds_), points, pose, options_.beam_sigma);
 }
 
+namespace {
+
+/// Likelihood x motion prior at the 27 poses around `match` (offsets from it, so no heading
+/// wraps): their weighted mean and covariance into r.mean / r.cov, log of their sum into r.log_normalizer.
+void fit_sampled_gaussian(const scan_matching::Grid2D& evidence, const std::vector<Point2>& points,
+                          const mrpt::poses::CPose2D& match, const mrpt::poses::CPose2D& predicted, double sigma_xy,
+                          double sigma_theta, const MatchOptions& o, Proposal& r) {
+  const double ixy = 1 / (sigma_xy * sigma_xy), ith = 1 / (sigma_theta * sigma_theta);
+  std::array<Eigen::Vector3d, 27> offset;
+  std::array<double, 27> l;
+  double top = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 27; ++k) {
+    offset[k] = {(k % 3 - 1) * o.sample_xy, (k / 3 % 3 - 1) * o.sample_xy,
+                 (k / 9 - 1) * o.sample_theta};
+    const mrpt::poses::CPose2D pose(match.x() + offset[k][0], match.y() + offset[k][1],
+                                    match.phi() + offset[k][2]);
+    const double ex = pose.x() - predicted.x(), ey = pose.y() - predicted.y();
+    const double eth = std::remainder(pose.phi() - predicted.phi(), 2 * M_PI);
+    l[k] = scan_log_likelihood(evidence, points, pose, o.beam_sigma) -
+           0.5 * ((ex * ex + ey * ey) * ixy + eth * eth * ith);
+    top = std::max(top, l[k]);
+  }
+  double sum = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 27; ++k) sum += std::exp(l[k] - top), mean += std::exp(l[k] - top) * offset[k];
+  mean /= sum;
+  // Floor: a quarter of the spacing, so a likelihood sharper than the spacing still gives a proper Gaussian.
+  Eigen::Matrix3d cov = Eigen::Vector3d(std::pow(o.sample_xy / 4, 2), std::pow(o.sample_xy / 4, 2),
+                                        std::pow(o.sample_theta / 4, 2)).asDiagonal();
+  for (int k = 0; k < 27; ++k) {
+    const Eigen::Vector3d d = offset[k] - mean;
+    cov += std::exp(l[k] - top) / sum * d * d.transpose();
+  }
+  cov *= o.proposal_scale;
+  r.mean = mrpt::poses::CPose2D(match.x() + mean[0], match.y() + mean[1], match.phi() + mean[2]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.cov[i * 3 + j] = cov(i, j);
+  r.log_normalizer = top + std::log(sum);
+}
+
+}  // namespace
+
 Proposal ProposalMatcher::match_sampled(const GridMap& map, const std::vector<Point2>& points,
                                         const mrpt::poses::CPose2D& predicted, double sigma_xy,
                                         double sigma_theta, const GridMap* hit_means) const {
@@ -203,38 +245,7 @@ Proposal ProposalMatcher::match_sampled(const GridMap& map, const std::vector<Po
   r.matched = !points.empty() && fit.score >= options_.min_score;
   if (!r.matched) return r;
 
-  // Likelihood x motion prior at the 27 poses around the match (offsets from it, so no heading wraps).
-  const double ixy = 1 / (sigma_xy * sigma_xy), ith = 1 / (sigma_theta * sigma_theta);
-  std::array<Eigen::Vector3d, 27> offset;
-  std::array<double, 27> l;
-  double top = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 27; ++k) {
-    offset[k] = {(k % 3 - 1) * options_.sample_xy, (k / 3 % 3 - 1) * options_.sample_xy,
-                 (k / 9 - 1) * options_.sample_theta};
-    const mrpt::poses::CPose2D pose(fit.pose.x() + offset[k][0], fit.pose.y() + offset[k][1],
-                                    fit.pose.phi() + offset[k][2]);
-    const double ex = pose.x() - predicted.x(), ey = pose.y() - predicted.y();
-    const double eth = std::remainder(pose.phi() - predicted.phi(), 2 * M_PI);
-    l[k] = scan_log_likelihood(evidence, points, pose, options_.beam_sigma) -
-           0.5 * ((ex * ex + ey * ey) * ixy + eth * eth * ith);
-    top = std::max(top, l[k]);
-  }
-  double sum = 0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 27; ++k) sum += std::exp(l[k] - top), mean += std::exp(l[k] - top) * offset[k];
-  mean /= sum;
-  // Floor: a quarter of the spacing, so a likelihood sharper than the spacing still gives a proper Gaussian.
-  Eigen::Matrix3d cov = Eigen::Vector3d(std::pow(options_.sample_xy / 4, 2), std::pow(options_.sample_xy / 4, 2),
-                                        std::pow(options_.sample_theta / 4, 2)).asDiagonal();
-  for (int k = 0; k < 27; ++k) {
-    const Eigen::Vector3d d = offset[k] - mean;
-    cov += std::exp(l[k] - top) / sum * d * d.transpose();
-  }
-  cov *= options_.proposal_scale;
-  r.mean = mrpt::poses::CPose2D(fit.pose.x() + mean[0], fit.pose.y() + mean[1], fit.pose.phi() + mean[2]);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r.cov[i * 3 + j] = cov(i, j);
-  r.log_normalizer = top + std::log(sum);
+  fit_sampled_gaussian(evidence, points, fit.pose, predicted, sigma_xy, sigma_theta, options_, r);
   r.evaluations += 27;
   return r;
 }

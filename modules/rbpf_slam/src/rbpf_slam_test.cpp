@@ -138,6 +138,24 @@ TEST(RbpfSlam, SampledProposalSmallLoopBeatsDeadReckoningTenfold) {
   EXPECT_LT(slam, 0.05);
 }
 
+TEST(RbpfSlam, HitMeansSmallLoopBeatsDeadReckoningTenfold) {
+  // config/carmen.ini's filter: the Laplace proposal on the cells' mean hit points, weights at
+  // temperature 30 (dead reckoning drifts 1 m RMS here).
+  auto truth = test::loop_path();
+  RbpfOptions o = small_options();
+  o.particles = 20;
+  o.map.hit_means = true;
+  o.temperature = 30;
+  const auto r = run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(7));
+
+  const double dr = rmse(r.odometry, r.truth), slam = rmse(r.estimate, r.truth);
+  EXPECT_GT(dr, 0.2);
+  EXPECT_LT(slam * 10, dr) << "slam " << slam << " m, dead reckoning " << dr << " m";
+  // 8 cm here against 3.6 cm on blurred cells: in this small synthetic room the mean hit points
+  // help less than on real logs, which is why the simulator's configs keep blurred cells.
+  EXPECT_LT(slam, 0.1);
+}
+
 TEST(RbpfSlam, DistinctAncestorsCountTheSurvivingHistories) {
   auto truth = test::loop_path();
   truth.resize(100);
