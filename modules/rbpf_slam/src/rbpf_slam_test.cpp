@@ -139,8 +139,8 @@ TEST(RbpfSlam, SampledProposalSmallLoopBeatsDeadReckoningTenfold) {
 }
 
 TEST(RbpfSlam, HitMeansSmallLoopBeatsDeadReckoningTenfold) {
-  // config/carmen.ini's filter: the Laplace proposal on the cells' mean hit points, weights at
-  // temperature 30 (dead reckoning drifts 1 m RMS here).
+  // The Laplace proposal on the cells' mean hit points, weights at temperature 30 (the best Intel
+  // figure of issue #11's runs; off by default): dead reckoning drifts 1 m RMS here.
   auto truth = test::loop_path();
   RbpfOptions o = small_options();
   o.particles = 20;
