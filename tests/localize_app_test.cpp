@@ -166,7 +166,8 @@ TEST_F(LocalizeApp, TrackingFromAGivenPoseAndSnapshots) {
 }
 
 TEST_F(LocalizeApp, KidnappedRobotIsFoundAgain) {
-  const AppRun r = localize(hall_map, hall_kidnap, "kidnap", "--set input.max_seconds=60 --quiet");
+  // Recovery is off in config/localize.ini (real logs); a robot that may be carried away turns it on.
+  const AppRun r = localize(hall_map, hall_kidnap, "kidnap", "--set input.max_seconds=60 --set localize.recovery=true --quiet");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string world = read_all(hall_kidnap + "/ground_truth/world.json");
   const double jump = number(world, "stamp", "teleports");

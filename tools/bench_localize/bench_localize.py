@@ -187,7 +187,8 @@ def main():
     tk = truth("hall_kidnap", "hall")
     world = json.load(open(d("data", "hall_kidnap", "ground_truth", "world.json")))
     t_jump = world["teleports"][0]["stamp"]
-    cmd, wall, s = localize(app, "kidnap", d("map_hall", "map.gridmap"), d("data", "hall_kidnap"), d("loc_kidnap"), [])
+    cmd, wall, s = localize(app, "kidnap", d("map_hall", "map.gridmap"), d("data", "hall_kidnap"), d("loc_kidnap"),
+                            ["--set", "localize.recovery=true"])
     errs = errors(read_tum(d("loc_kidnap", "trajectory_online.tum")), tk)
     after = [e for e in errs if e[0] > t_jump]
     # Recovered at the first pose after the jump from which the error stays below --good.

@@ -45,6 +45,7 @@ void check(const LocalizerOptions& o) {
     bad("recovery needs 0 < alpha_slow < alpha_fast <= 1");
   if (!(r.max_share >= 0 && r.max_share < 1)) bad("recovery_max_share must lie in [0, 1)");
   if (!(r.threshold > 0 && r.threshold <= 1)) bad("recovery_threshold must lie in (0, 1]");
+  if (!(r.coast_distance >= 0)) bad("coast_distance must be >= 0");
   const auto& c = o.convergence;
   if (!(c.cluster_xy > 0) || !(c.cluster_theta > 0)) bad("cluster_xy and cluster_theta must be > 0");
   if (!(c.min_weight > 0.5 && c.min_weight <= 1)) bad("converged_weight must lie in (0.5, 1]");
@@ -67,6 +68,7 @@ void Localizer::start(std::vector<mrpt::poses::CPose2D> poses) {
   components_[0].log_weights.assign(poses.size(), 0.0);
   components_[0].poses = std::move(poses);
   started_ = true;
+  coasted_ = 0;
   updated_ = false;
 }
 
@@ -161,6 +163,22 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     const auto prior = normalised(c.log_weights);
     for (std::size_t i = 0; i < c.poses.size(); ++i) w_avg += c.share * prior[i] * scores[k][i].quality;
   }
+  // A scan the map explains nowhere near the tracked robot (people, a door
+  // opened, a stretch the map got wrong) says nothing about where it is:
+  // once converged, such an update only moves the particles (they coast on
+  // the odometry) and neither counts towards losing the robot nor injects
+  // random particles, which would otherwise win on any mediocre fit elsewhere.
+  double best_fit = 0;
+  for (const auto& sc : scores)
+    for (const auto& x : sc) best_fit = std::max(best_fit, x.quality);
+  // A robot carried off (kidnapped) fits nowhere near either: after
+  // coast_distance of travel without a fit, updates count again.
+  const bool blind = converged_ && best_fit < options_.convergence.min_quality;
+  const bool coast = blind && coasted_ < options_.recovery.coast_distance;
+  coasted_ = blind ? coasted_ + std::hypot(motion.x(), motion.y()) : 0.0;
+  if (coast)
+    for (auto& sc : scores)
+      for (auto& x : sc) x.log_likelihood = 0;
   // Each component's share grows with how well its place explains the scan:
   // the prior-weighted mean likelihood of its best particles (a tenth, at
   // least five), not of all of them, so a component's spread (a rival just
@@ -225,6 +243,7 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   rec.distance = distance_;
   rec.particles = particle_count();
   rec.quality = w_avg;
+  rec.coasting = coast;
   rec.temperature = temperature;
 
   // Each rival's place.
@@ -315,9 +334,9 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     e.ambiguous = e.second_weight >= co.ambiguous_weight;
     break;
   }
-  judge(e, w_avg, t);
+  if (!coast) judge(e, w_avg, t);
   e.converged = converged_;
-  if (converged_) e.pose = scan.refine(e.pose);
+  if (converged_ && !coast) e.pose = scan.refine(e.pose);
   estimate_ = e;
   estimate_at_update_ = e.pose;
   rec.w_slow = w_slow_;
@@ -330,7 +349,7 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   // short-term fit falls well below the long-term one.
   const auto& r = options_.recovery;
   double inject = 0;
-  if (r.enabled && w_slow_ > 0) inject = std::clamp(1.0 - w_fast_ / (r.threshold * w_slow_), 0.0, r.max_share);
+  if (r.enabled && w_slow_ > 0 && !coast) inject = std::clamp(1.0 - w_fast_ / (r.threshold * w_slow_), 0.0, r.max_share);
   {
     const std::vector<double> wc = normalised(components_[0].log_weights);
     double c2 = 0;

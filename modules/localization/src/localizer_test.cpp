@@ -148,6 +148,48 @@ TEST(Localizer, WithoutRecoveryAKidnappedFilterStaysLost) {
   EXPECT_GT(run.errors.back(), 1.0);
 }
 
+// A scan the map explains nowhere (people in front of the laser, a stretch
+// the map got wrong), whose weak likelihood favours poses further +x.
+class Blind : public ScanModel {
+ public:
+  void score(const std::vector<CPose2D>& poses, std::vector<Score>& out) const override {
+    out.resize(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) out[i] = {3 * poses[i].x(), 0.05};
+  }
+};
+
+TEST(Localizer, ScansThatFitNowhereOnlyMoveTheParticlesForAWhile) {
+  Rectangle space;
+  Localizer loc(options(), odometry::MotionNoise{}, space);
+  loc.start_at(CPose2D(3, 3, 0), 0.1, 0.05);
+  drive(loc, 100, false);
+  ASSERT_TRUE(loc.converged());
+  const CPose2D before = loc.estimate().pose;
+  // 0.8 m (< coast_distance) of blind scans, straight ahead: the estimate
+  // follows the odometry, the filter stays converged and injects nothing.
+  CPose2D odometry(0, 0, 0);  // the drive's last odometry pose
+  for (int k = 1; k < 100; ++k) odometry = odometry + CPose2D(0.05, 0, 0.025);
+  const std::size_t first = loc.history().size();
+  for (int k = 0; k < 4; ++k) {
+    odometry = odometry + CPose2D(0.2, 0, 0);
+    loc.update(100 + k, odometry, Blind());
+  }
+  EXPECT_TRUE(loc.converged());
+  for (std::size_t k = first; k < loc.history().size(); ++k) {
+    EXPECT_TRUE(loc.history()[k].coasting) << k;
+    EXPECT_EQ(loc.history()[k].injected, 0u) << k;
+  }
+  const CPose2D expected = before + CPose2D(0.8, 0, 0);
+  EXPECT_LT(loc.estimate().pose.distanceTo(expected), 0.2);
+  // Past coast_distance the blind scans count: the filter loses the robot.
+  for (int k = 0; k < 10; ++k) {
+    odometry = odometry + CPose2D(0.2, 0, 0);
+    loc.update(200 + k, odometry, Blind());
+  }
+  EXPECT_FALSE(loc.converged());
+  EXPECT_FALSE(loc.history().back().coasting);
+}
+
 TEST(Localizer, SameSeedSameResult) {
   Rectangle space;
   Localizer a(options(), odometry::MotionNoise{}, space), b(options(), odometry::MotionNoise{}, space);

@@ -439,10 +439,12 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
   // next place's, the rivals followed.
   Json per = {{"time_s", Json::array()}, {"distance_m", Json::array()}, {"particles", Json::array()},
               {"fit", Json::array()},    {"injected", Json::array()},   {"weight", Json::array()},
-              {"second_weight", Json::array()}, {"rivals", Json::array()}};
+              {"second_weight", Json::array()}, {"rivals", Json::array()}, {"cloud_fit", Json::array()}, {"coasting", Json::array()}};
   for (const auto& r : fwd.history) {
     per["time_s"].push_back(r.t - t0), per["distance_m"].push_back(r.distance);
     per["particles"].push_back(r.particles), per["fit"].push_back(r.estimate.quality);
+    per["cloud_fit"].push_back(r.quality);
+    per["coasting"].push_back(r.coasting ? 1 : 0);
     per["injected"].push_back(r.injected), per["weight"].push_back(r.estimate.weight);
     per["second_weight"].push_back(r.estimate.second_weight), per["rivals"].push_back(r.estimate.rivals);
   }

@@ -39,6 +39,7 @@ struct UpdateRecord {
   double ess = 0;
   double temperature = 1;      ///< likelihood tempering (1 = none)
   double quality = 0;          ///< the prior-weighted mean quality of all particles
+  bool coasting = false;       ///< converged, but the scan fit the map nowhere near: motion only
   double w_slow = 0, w_fast = 0;
   Estimate estimate;
 };
@@ -117,6 +118,7 @@ class Localizer {
   bool started_ = false, updated_ = false;
   mrpt::poses::CPose2D odometry_last_, odometry_at_update_, estimate_at_update_;
   double distance_ = 0;
+  double coasted_ = 0;  // m travelled in the current stretch of coasting updates
   Estimate estimate_;
   double w_slow_ = 0, w_fast_ = 0;
   bool converged_ = false;

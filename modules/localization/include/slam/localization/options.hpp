@@ -27,6 +27,10 @@ struct RecoveryOptions {
   /// Inject only once fast < threshold * slow: the quality's ordinary noise
   /// (clutter, glass, people) then injects nothing.
   double threshold = 0.8;
+  /// Once converged, a scan the map explains nowhere near the estimate (best
+  /// particle's fit below converged_fit) only moves the particles, for at
+  /// most this much travel (m); then such scans count again (lost, recovery).
+  double coast_distance = 1.0;
 };
 
 /// When the particle cloud counts as converged, and when as ambiguous.
@@ -122,6 +126,7 @@ void declare_options(Keys& k, LocalizerOptions& o) {
   k.add("recovery_alpha_fast", o.recovery.alpha_fast, "Short-term average rate of the fit, per update.");
   k.add("recovery_threshold", o.recovery.threshold, "Inject once the short-term fit falls below this share of the long-term one.");
   k.add("recovery_max_share", o.recovery.max_share, "At most this share of a resampling is random.");
+  k.add("coast_distance", o.recovery.coast_distance, "Converged, scans that fit the map nowhere near only move the particles, for at most this travel (m); 0 = off.");
   k.add("converged_weight", o.convergence.min_weight, "Converged: the main cluster holds at least this share of the weight...");
   k.add("converged_xy_std", o.convergence.max_xy_std, "...its position spread is below this (m)...");
   k.add("converged_yaw_std", o.convergence.max_theta_std, "...its heading spread below this (rad)...");
