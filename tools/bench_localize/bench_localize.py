@@ -12,10 +12,21 @@ transform between the world and the map comes from the mapping run's alignment, 
 localization is not re-aligned). Speed is given in seconds, as x real time, and as a ratio
 to the SLAM run of the same world in the same invocation.
 
+Real logs (--real, the Kuemmerle logs under --data): each log is mapped with
+config/carmen.ini, its odometry corrupted with tools/carmen_drift (seed 1), and the
+drifted log localized on that map with no start pose; the trajectory is compared with the
+mapping run's by stamp, after convergence. With --mrpt, MRPT's pf-localization (Debian
+mrpt-apps) runs on the same map and log (tools/log2rawlog) in the same invocation, with the
+mapping run's trajectory as its ground truth (its GT_error.txt).
+
   python3 tools/bench_localize/bench_localize.py [--build build] [--out /tmp/bench_localize]
-Writes OUT/results.json and prints a Markdown table.
+      [--real [--logs aces,intel] [--mrpt]] [--no-sim] [--docs docs/bench/localize.json]
+Writes OUT/results.json (and --docs) and prints a Markdown table.
 """
-import argparse, bisect, json, math, os, subprocess, sys, time
+import argparse, bisect, json, math, os, shutil, subprocess, sys, time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import bench_meta  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SIM_MOUNT = ["--set", "robot.lidar_x=0.30", "--set", "robot.lidar_z=0.51"]
@@ -113,25 +124,152 @@ def localize(app, name, map_path, data, out, extra):
     return cmd, wall, summary
 
 
+def timed(cmd, log):
+    """Runs cmd under /usr/bin/time: (wall s, CPU s); CPU time is the fairer speed on a shared machine."""
+    t = time.time()
+    with open(log, "w") as f:
+        rc = subprocess.call(["/usr/bin/time", "-f", "CPU %U %S"] + cmd, stdout=f, stderr=subprocess.STDOUT)
+    wall = time.time() - t
+    if rc != 0:
+        sys.exit(f"bench_localize: {' '.join(cmd)} failed ({rc}); see {log}")
+    cpu = None
+    for line in open(log, errors="replace"):
+        if line.startswith("CPU "):
+            u, sy = line.split()[1:3]
+            cpu = float(u) + float(sy)
+    return wall, cpu
+
+
+def after(errs, t_conv):
+    e = sorted(x for t, x in errs if t >= t_conv)
+    if not e:
+        return None
+    return {"n": len(e), "mean_m": sum(e) / len(e), "median_m": e[len(e) // 2], "p95_m": e[int(0.95 * len(e))],
+            "max_m": e[-1], "within_5cm": sum(1 for x in e if x <= 0.05) / len(e)}
+
+
+def map_bounds(out):
+    res, ox, oy = 0.05, 0.0, 0.0
+    for line in open(os.path.join(out, "map.yaml")):
+        if line.startswith("resolution:"):
+            res = float(line.split(":")[1])
+        if line.startswith("origin:"):
+            ox, oy = [float(v) for v in line.split("[")[1].split(",")[:2]]
+    pgm = open(os.path.join(out, "map.pgm"), "rb").read().split(maxsplit=3)
+    w, h = int(pgm[1]), int(pgm[2])
+    return ox, ox + w * res, oy, oy + h * res
+
+
+def mrpt_run(a, d, name, map_dir, log, ref):
+    """MRPT's pf-localization on the same map and drifted log: its per-step mean particle error to
+    the mapping run's trajectory (GT_error.txt); converged at the first step from which it stays
+    under 0.5 m for 20 steps."""
+    rawlog = d(name + "_drift.rawlog")
+    sh([os.path.join(a.build, "tools/log2rawlog/log2rawlog"), "--in", log, "--out", rawlog], rawlog + ".log")
+    gt = d(name + "_mrpt_gt.txt")
+    with open(gt, "w") as f:
+        for t, x, y, th in ref:
+            f.write(f"{t:.6f} {x:.4f} {y:.4f} {th:.5f}\n")
+    g = map_bounds(map_dir)
+    demo = "/usr/share/mrpt/config_files/pf-localization/localization_demo.ini"
+    ini, out = d(name + "_mrpt.ini"), d(name + "_mrpt")
+    keys = {"map_file": map_dir + "/map.gridmap", "rawlog_file": rawlog, "logOutput_dir": out,
+            "3DSceneFrequency": "-1", "SHOW_PROGRESS_3D_REAL_TIME": "false", "init_PDF_min_x": g[0],
+            "init_PDF_max_x": g[1], "init_PDF_min_y": g[2], "init_PDF_max_y": g[3]}
+    with open(ini, "w") as f:
+        for line in open(demo):
+            k = line.split("=", 1)[0].strip()
+            if k in keys:
+                line = f"{k}={keys[k]}\n"
+            f.write(line)
+            if line.strip() == "[LocalizationExperiment]":
+                f.write(f"ground_truth_path_file={gt}\nSAVE_STATS_ONLY=true\n")
+    wall, cpu = timed(["pf-localization", ini], out + ".log")
+    errs = [float(v) for v in open(out + "_000_0040000/GT_error.txt").read().split()]
+    conv = next((i for i in range(len(errs)) if all(x < 0.5 for x in errs[i:i + 20])), None)
+    return {"command": "pf-localization " + ini + " (MRPT's localization_demo.ini: 40000 particles, KLD, "
+                       "likelihood field; map, rawlog, bounds and ground truth set)",
+            "wall_s": wall, "cpu_s": cpu, "steps": len(errs), "converged": conv is not None,
+            "convergence_step": conv, "data_s": ref[-1][0] - ref[0][0],
+            "after_convergence": after(list(enumerate(errs)), conv if conv is not None else 1e18)}
+
+
+REAL = {"aces": "aces.from-bag.clf.gz", "intel": "intel.from-bag.clf.gz", "fr079": "fr079.from-bag.clf.gz"}
+
+
+def real_logs(a, d, app, results):
+    """Maps each log, drifts its odometry, localizes the drifted log on the map with no start pose."""
+    drift = os.path.join(a.build, "tools/carmen_drift/carmen_drift")
+    for name in a.logs.split(","):
+        log = os.path.join(a.data, "derived", REAL[name])
+        mount = ["--set", "robot.lidar_x=0.04"] if name == "fr079" else []
+        out = d("map_" + name)
+        wall = sh([app, "--ini", os.path.join(ROOT, "config/carmen.ini"), "--set", "input.path=" + log, "--out", out,
+                   "--quiet"] + mount, out + ".log")
+        dlog = d(name + "_drift.clf.gz")
+        sh([drift, "--in", log, "--out", dlog, "--reference", d(name + "_odometry.tum"), "--seed", "1",
+            "--json", d(name + "_drift.json")], dlog + ".log")
+        loc = d("loc_" + name)
+        cmd = [app, "--ini", os.path.join(ROOT, "config/localize.ini"), "--set", "localize.map=" + out + "/map.gridmap",
+               "--set", "input.path=" + dlog, "--out", loc, "--quiet"] + mount
+        lwall, lcpu = timed(cmd, loc + ".log")
+        s = json.load(open(os.path.join(loc, "summary.json")))
+        ls = s["localization"]
+        ref = read_tum(out + "/trajectory.tum")
+        stamps = [r[0] for r in ref]
+        est = read_tum(loc + "/trajectory.tum")
+        errs = []
+        for t, x, y, _ in est:  # by stamp (carmen_drift repairs Intel's backward stamps: those are not compared)
+            i = bisect.bisect_left(stamps, t)
+            j = min((k for k in (i - 1, i) if 0 <= k < len(stamps)), key=lambda k: abs(stamps[k] - t))
+            if abs(stamps[j] - t) < 1e-3:
+                errs.append((t, math.hypot(x - ref[j][1], y - ref[j][2])))
+        t_conv = est[0][0] + ls["convergence"]["time_s"] if ls["converged"] else 1e18
+        r = {"log": log, "mapping_command": "slam_app --ini config/carmen.ini --set input.path=" + log,
+             "mapping_wall_s": wall, "drift": json.load(open(d(name + "_drift.json"))), "command": " ".join(cmd),
+             "wall_s": lwall, "cpu_s": lcpu, "localize_s": ls["seconds"], "data_s": ls["data_s"],
+             "x_real_time_wall": ls["data_s"] / lwall, "x_real_time_cpu": ls["data_s"] / lcpu if lcpu else None,
+             "converged": ls["converged"], "convergence": ls["convergence"], "lost": len(ls["lost"]),
+             "compared_poses": len(errs), "after_convergence": after(errs, t_conv),
+             "warnings": s.get("warnings", [])}
+        if a.mrpt:
+            r["mrpt"] = mrpt_run(a, d, name, out, dlog, ref)
+            r["mrpt_cpu_over_ours"] = r["mrpt"]["cpu_s"] / lcpu if lcpu and r["mrpt"]["cpu_s"] else None
+        results["real_" + name] = r
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default="/tmp/bench_localize")
     ap.add_argument("--good", type=float, default=0.10, help="recovered: position error below this (m) from then on")
+    ap.add_argument("--real", action="store_true", help="also the real logs (Kuemmerle, under --data)")
+    ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data", "kuemmerle2009-slam-benchmark"))
+    ap.add_argument("--logs", default="aces,intel")
+    ap.add_argument("--mrpt", action="store_true", help="MRPT's pf-localization side by side (mrpt-apps)")
+    ap.add_argument("--no-sim", dest="sim", action="store_false", help="skip the simulated worlds")
+    ap.add_argument("--docs", help="also write the results here for the README (e.g. docs/bench/localize.json)")
     a = ap.parse_args()
+    meta = bench_meta.start(sys.argv)
+    if a.mrpt and not shutil.which("pf-localization"):
+        sys.exit("bench_localize: pf-localization not found: bash tools/setup.sh --with-baseline")
     sim = os.path.join(a.build, "tools/slam_sim/slam_sim")
     app = os.path.join(a.build, "apps/slam_app/slam_app")
     ev = os.path.join(a.build, "tools/slam_eval/slam_eval")
     os.makedirs(a.out, exist_ok=True)
     d = lambda *p: os.path.join(a.out, *p)
 
+    results = {}
+    if a.real:
+        real_logs(a, d, app, results)
+    if not a.sim:
+        return finish(a, meta, results)
     for name, (ini, sets) in RUNS.items():
         cmd = [sim, "--ini", ini, "--set", "kinect.enabled=false", "--out", d("data", name)]
         for s in sets:
             cmd += ["--set", s]
         sh(cmd, d(name + ".sim.log"))
 
-    results = {}
     frames = {}
     for world in ("hall", "sym"):
         out = d("map_" + world)
@@ -218,7 +356,7 @@ def main():
     for k in ("global", "tracking", "kidnap"):
         results[k]["speed_vs_slam"] = results["slam_hall"]["wall_s"] / results[k]["wall_s"]
     results["symmetric"]["speed_vs_slam"] = results["slam_sym"]["wall_s"] / results["symmetric"]["wall_s"]
-    json.dump(results, open(d("results.json"), "w"), indent=1)
+    finish(a, meta, results)
 
     f = lambda v, p=3: "-" if v is None else (f"{v:.{p}f}" if isinstance(v, float) else str(v))
     print("| run | wall s | x real time (wall) | vs SLAM wall | peak RSS MiB | result |")
@@ -244,6 +382,30 @@ def main():
     print(f"| symmetric | {sy['wall_s']:.1f} | {sy['x_real_time_wall']:.0f} | {sy['speed_vs_slam']:.1f} | "
           f"{f(sy['peak_rss_mib'], 0)} | ambiguous at the end {sy['final_ambiguous']}, warned {sy['ambiguity_warned']}; "
           f"truth {f(sy['truth_to_nearest_place_m'])} m from the nearest reported place |")
+
+
+
+def finish(a, meta, results):
+    json.dump(results, open(os.path.join(a.out, "results.json"), "w"), indent=1)
+    if a.docs:
+        bench_meta.write(a.docs, bench_meta.finish(meta), results)
+    f = lambda v, p=3: "-" if v is None else (f"{v:.{p}f}" if isinstance(v, float) else str(v))
+    for k, r in results.items():
+        if not k.startswith("real_"):
+            continue
+        ac = r["after_convergence"] or {}
+        print(f"| {k[5:]} drifted, global | {r['wall_s']:.1f} s wall, {f(r['cpu_s'], 1)} s CPU | "
+              f"{r['x_real_time_wall']:.0f}x wall, {f(r['x_real_time_cpu'], 0)}x CPU | converged {r['converged']} after "
+              f"{f(r['convergence'].get('time_s'), 1)} s / {f(r['convergence'].get('distance_m'), 2)} m; lost {r['lost']}; "
+              f"vs the mapping run after convergence: mean {f(ac.get('mean_m'))} m, median {f(ac.get('median_m'))} m, "
+              f"p95 {f(ac.get('p95_m'))} m, within 5 cm {f(ac.get('within_5cm'), 2)} |")
+        if "mrpt" in r:
+            m = r["mrpt"]
+            mc = m["after_convergence"] or {}
+            print(f"| {k[5:]} MRPT pf-localization | {m['wall_s']:.1f} s wall, {f(m['cpu_s'], 1)} s CPU | "
+                  f"{m['data_s'] / m['wall_s']:.0f}x wall; ours {f(r['mrpt_cpu_over_ours'], 1)}x less CPU | converged "
+                  f"{m['converged']} at step {m['convergence_step']}; mean particle error after: {f(mc.get('mean_m'))} m, "
+                  f"median {f(mc.get('median_m'))} m |")
 
 
 if __name__ == "__main__":
