@@ -307,6 +307,17 @@ TEST(LocalizeAppErrors, BadMapsAndPosesNameTheFileOrKey) {
   EXPECT_NE(wall.output.find("lies in an occupied cell"), std::string::npos) << wall.output;
 }
 
+TEST(LocalizeAppErrors, MapInAnotherResolutionIsWarned) {
+  // The simulator's truth map has 0.05 m cells; [slam] resolution says 0.1 m.
+  const std::string data = simulate("demo.ini", "demo", "");
+  const AppRun r = localize(data + "/ground_truth/occupancy.yaml", data, "resolution",
+                            "--set slam.resolution=0.1 --set input.max_seconds=10");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("the map's resolution is 0.050 m, not the 0.100 m of [slam] resolution"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.summary.find("the map's resolution is 0.050 m"), std::string::npos);
+}
+
 TEST(LocalizeAppErrors, LogThatNeverEntersTheMapIsWarned) {
   // A hallway run localized on the demo floor's map (10 x 8 m): it does not fit.
   const std::string demo = simulate("demo.ini", "demo", "");
