@@ -122,7 +122,10 @@ TEST(Localizer, ASymmetricWorldStaysAmbiguous) {
 
 TEST(Localizer, RecoversFromAKidnapping) {
   Rectangle space;
-  Localizer loc(options(), odometry::MotionNoise{}, space);
+  // The scan fits nowhere near after this jump: the search starts once coasting ends.
+  LocalizerOptions o = options();
+  o.recovery.coast_distance = 1.0;
+  Localizer loc(o, odometry::MotionNoise{}, space);
   loc.start_at(CPose2D(3, 3, 0), 0.1, 0.05);
   const Drive run = drive(loc, 600, false, 200);
   // Converged, lost after the kidnapping, converged again.
@@ -160,12 +163,14 @@ class Blind : public ScanModel {
 
 TEST(Localizer, ScansThatFitNowhereOnlyMoveTheParticlesForAWhile) {
   Rectangle space;
-  Localizer loc(options(), odometry::MotionNoise{}, space);
+  LocalizerOptions o = options();
+  o.recovery.coast_distance = 1.0;
+  Localizer loc(o, odometry::MotionNoise{}, space);
   loc.start_at(CPose2D(3, 3, 0), 0.1, 0.05);
   drive(loc, 100, false);
   ASSERT_TRUE(loc.converged());
   const CPose2D before = loc.estimate().pose;
-  // 0.8 m (< coast_distance) of blind scans, straight ahead: the estimate
+  // 0.8 m (< coast_distance, 1 m here) of blind scans, straight ahead: the estimate
   // follows the odometry, the filter stays converged and injects nothing.
   CPose2D odometry(0, 0, 0);  // the drive's last odometry pose
   for (int k = 1; k < 100; ++k) odometry = odometry + CPose2D(0.05, 0, 0.025);

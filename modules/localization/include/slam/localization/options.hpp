@@ -30,7 +30,7 @@ struct RecoveryOptions {
   /// Once converged, a scan the map explains nowhere near the estimate (best
   /// particle's fit below converged_fit) only moves the particles, for at
   /// most this much travel (m); then such scans count again (lost, recovery).
-  double coast_distance = 1.0;
+  double coast_distance = 3.0;
 };
 
 /// When the particle cloud counts as converged, and when as ambiguous.
