@@ -5,6 +5,7 @@ no figure in them can go stale silently:
   docs/bench/slam.json     <- tools/bench_slam/bench_slam.sh
   docs/bench/texture.json  <- tools/bench_texture/bench_texture.py
   docs/bench/carmen.json   <- tools/bench_carmen/bench_carmen.py (two tables: CARMEN logs, bags)
+  docs/bench/localize.json <- tools/bench_localize/bench_localize.py --real --docs docs/bench/localize.json
 
 Each table sits between `<!-- bench:NAME -->` and `<!-- /bench:NAME -->` in
 README.md and says which command, commit and machine load produced it.
@@ -214,8 +215,54 @@ def bags_table(doc):
     return "\n".join([r for i, r in enumerate(runs, 1) if i in used] + [""] + out)
 
 
+def localize_table(doc):
+    """Localization on a saved map: simulated worlds against the truth, real logs against the mapping run."""
+    r = doc["results"]
+    f = lambda v, p=3: "–" if v is None else format(v, f".{p}f")
+    out = ["| run | wall s (CPU s) | x real time: wall (CPU) | result |", "|---|---|---|---|"]
+    for k, v in r.items():
+        if not k.startswith("real_"):
+            continue
+        ac = v["after_convergence"] or {}
+        c = v["convergence"] or {}
+        out.append(f"| {k[5:]}: drifted odometry (carmen_drift seed 1), no start pose, on its own carmen.ini map | "
+                   f"{v['wall_s']:.1f} ({f(v['cpu_s'], 1)}) | {v['x_real_time_wall']:.0f} ({f(v['x_real_time_cpu'], 0)}) | "
+                   f"converged after {f(c.get('time_s'), 1)} s / {f(c.get('distance_m'), 2)} m, lost {v['lost']} times; "
+                   f"after convergence vs the mapping run: mean {f(ac.get('mean_m'))} m, median {f(ac.get('median_m'))} m, "
+                   f"p95 {f(ac.get('p95_m'))} m, {f(100 * ac['within_5cm'] if ac else None, 0)} % within 5 cm |")
+        if "mrpt" in v:
+            m = v["mrpt"]
+            mc = m["after_convergence"] or {}
+            out.append(f"| {k[5:]}: MRPT pf-localization, same map and log | {m['wall_s']:.1f} ({f(m['cpu_s'], 1)}) | "
+                       f"{m['data_s'] / m['wall_s']:.0f} ({f(m['data_s'] / m['cpu_s'] if m['cpu_s'] else None, 0)}) | "
+                       f"converged {m['converged']} (step {m['convergence_step']}); mean particle error after: "
+                       f"{f(mc.get('mean_m'))} m, median {f(mc.get('median_m'))} m; its CPU / ours: "
+                       f"{f(v.get('mrpt_cpu_over_ours'), 1)} |")
+    names = {"global": "hallway world, another path, no start pose", "tracking": "hallway world, from the true start",
+             "kidnap": "hallway world, robot carried 14.5 m (localize.recovery=true)",
+             "symmetric": "symmetric world (alike after a half turn)"}
+    for k, label in names.items():
+        if k not in r:
+            continue
+        v = r[k]
+        if k == "global":
+            a = v["after_convergence_online"] or {}
+            res = (f"converged after {f(v['convergence'].get('distance_m'), 2)} m; then mean {f(a.get('mean_m'))} m, "
+                   f"max {f(a.get('max_m'))} m against the truth")
+        elif k == "tracking":
+            res = f"mean {f(v['trajectory_all']['mean_m'])} m, max {f(v['trajectory_all']['max_m'])} m against the truth"
+        elif k == "kidnap":
+            a = v["after_recovery_online"] or {}
+            res = f"found again {f(v['recovery_m'], 2)} m after the jump; then mean {f(a.get('mean_m'))} m"
+        else:
+            res = f"warned ambiguous: {v['ambiguity_warned']}; truth {f(v['truth_to_nearest_place_m'])} m from the nearest place"
+        out.append(f"| {label} | {v['wall_s']:.1f} (–) | {v['x_real_time_wall']:.0f} (–) | {res} |")
+    return "\n".join(out) + "\n\n" + provenance(doc["meta"]) + "."
+
+
 TABLES = {"slam": ("slam.json", slam_table), "texture": ("texture.json", texture_table),
-          "carmen": ("carmen.json", carmen_table), "bags": ("carmen.json", bags_table)}
+          "carmen": ("carmen.json", carmen_table), "bags": ("carmen.json", bags_table),
+          "localize": ("localize.json", localize_table)}
 
 
 def generate(text):
