@@ -166,7 +166,8 @@ TEST_F(LocalizeApp, TrackingFromAGivenPoseAndSnapshots) {
 }
 
 TEST_F(LocalizeApp, KidnappedRobotIsFoundAgain) {
-  const AppRun r = localize(hall_map, hall_kidnap, "kidnap", "--set input.max_seconds=60 --quiet");
+  // Recovery is off in config/localize.ini (real logs); a robot that may be carried away turns it on.
+  const AppRun r = localize(hall_map, hall_kidnap, "kidnap", "--set input.max_seconds=60 --set localize.recovery=true --quiet");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string world = read_all(hall_kidnap + "/ground_truth/world.json");
   const double jump = number(world, "stamp", "teleports");
@@ -304,6 +305,17 @@ TEST(LocalizeAppErrors, BadMapsAndPosesNameTheFileOrKey) {
   const AppRun wall = localize(truth_map, data, "wall", "--set localize.initial=5,0,0");
   EXPECT_EQ(wall.rc, 1) << wall.output;
   EXPECT_NE(wall.output.find("lies in an occupied cell"), std::string::npos) << wall.output;
+}
+
+TEST(LocalizeAppErrors, MapInAnotherResolutionIsWarned) {
+  // The simulator's truth map has 0.05 m cells; [slam] resolution says 0.1 m.
+  const std::string data = simulate("demo.ini", "demo", "");
+  const AppRun r = localize(data + "/ground_truth/occupancy.yaml", data, "resolution",
+                            "--set slam.resolution=0.1 --set input.max_seconds=10");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("the map's resolution is 0.050 m, not the 0.100 m of [slam] resolution"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.summary.find("the map's resolution is 0.050 m"), std::string::npos);
 }
 
 TEST(LocalizeAppErrors, LogThatNeverEntersTheMapIsWarned) {
