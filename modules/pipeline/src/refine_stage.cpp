@@ -18,6 +18,8 @@ Json refine_summary(const pose_graph::RefineStats& st) {
           {"loop_closures_accepted", st.loop_closures_accepted},
           {"loop_closures_rejected", st.loop_closures_rejected},
           {"loop_closures_active", st.closures.size()},
+          {"loop_wide_searches", st.loop_wide_searches},
+          {"loop_wide_matches", st.loop_wide_matches},
           {"optimizations", st.optimizations},
           {"seconds", st.seconds},
           {"sequential_s", st.seconds_sequential},

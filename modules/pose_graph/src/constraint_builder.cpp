@@ -1,6 +1,7 @@
 #include "constraint_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "keyframes.hpp"
 #include "slam/parallel/parallel.hpp"
@@ -39,6 +40,7 @@ void ConstraintBuilder::add_sequential(Graph& graph, int k) const {
   const CPose2D pose = ok ? fine.pose : guess;
   est.push_back(pose);
   graph.travel.push_back(graph.travel.back() + (pose - est[k - 1]).norm());
+  graph.local_score.push_back(fine.score);
   Edge e;
   e.from = k - 1, e.to = k, e.z = pose - est[k - 1];
   e.sigma_xy = ok ? o_.sequential_sigma_xy : o_.odometry_sigma_xy;
@@ -48,35 +50,102 @@ void ConstraintBuilder::add_sequential(Graph& graph, int k) const {
 }
 
 bool ConstraintBuilder::add_loop_closures(Graph& graph, Submaps& submaps, int k) {
-  const std::vector<int> ids = submaps.candidates(graph, k);
-  if (ids.empty()) return false;
+  const auto& est = graph.poses;
+  // The estimate cannot have drifted more than the path since the anchor allows.
+  const Window near = [&](const Submap& m) {
+    scan_matching::SearchWindow so;
+    so.linear = std::min(o_.loop_linear_window,
+                         o_.loop_gate_xy + o_.loop_gate_per_m * (graph.travel[k] - graph.travel[m.first]));
+    so.angular = o_.loop_angular_window, so.angular_step = o_.loop_angular_step;
+    return so;
+  };
+  std::vector<Edge> found = match(graph, submaps, k, est[k], submaps.candidates(graph, k, est[k]), near, o_.loop_min_score, false);
+  // A closure the estimate does not follow yet (found by the wide search) is
+  // confirmed where it says this keyframe is, within the gate.
+  const Window gate = [&](const Submap&) {
+    scan_matching::SearchWindow so;
+    so.linear = o_.loop_gate_xy, so.angular = o_.loop_angular_window, so.angular_step = o_.loop_angular_step;
+    return so;
+  };
+  if (o_.loop_wide_every > 0 && o_.loop_wide_follow)
+    for (const CPose2D& pose : pending_poses(graph, k))
+      for (Edge& e : match(graph, submaps, k, pose, submaps.candidates(graph, k, pose), gate, o_.loop_min_score, false))
+        found.push_back(e);
+  if (found.empty() && o_.loop_wide_every > 0 && ++misses_ % o_.loop_wide_every == 0) found = wide_search(graph, submaps, k);
+  if (!found.empty()) misses_ = 0;
+  bool added = false;
+  for (const Edge& e : found) added = confirm(graph, e) || added;
+  return added;
+}
+
+std::vector<Edge> ConstraintBuilder::match(const Graph& graph, Submaps& submaps, int k, const CPose2D& world,
+                                           const std::vector<int>& ids, const Window& window, double min_score,
+                                           bool wide) {
+  // A look-alike place fits worse than the keyframe fits where it surely is
+  // (its own sequential match): the bar scales with the sensor and the scene.
+  const double relative = wide ? std::max(o_.loop_relative_score, o_.loop_wide_relative_score) : o_.loop_relative_score;
+  if (ids.empty() || (wide && graph.local_score[k] <= 0)) return {};
   submaps.ensure_pyramids(ids);
   const auto& est = graph.poses;
   const auto& points = graph.keyframes[k].match_points;
   std::vector<scan_matching::Refinement> res(ids.size());
   parallel::for_each(ids.size(), [&](std::size_t i) {
     const Submap& m = submaps[ids[i]];
-    scan_matching::SearchWindow so;
-    // The estimate cannot have drifted more than the path since the anchor allows.
-    so.linear = std::min(o_.loop_linear_window,
-                                o_.loop_gate_xy + o_.loop_gate_per_m * (graph.travel[k] - graph.travel[m.first]));
-    so.angular = o_.loop_angular_window;
-    so.angular_step = o_.loop_angular_step;
-    const CPose2D guess = est[k] - est[m.first];
+    scan_matching::SearchWindow so = window(m);
+    if (wide) so.min_score = min_score;
+    const CPose2D guess = world - est[m.first];
     const auto coarse = correlative_search(*m.pyramid, points, guess, so);
     res[i] = refine_pose((*m.pyramid)[0], points, coarse.pose, {}, {});
     if ((res[i].pose - coarse.pose).norm() > 2 * o_.grid_resolution) res[i].score = 0;
+    if (!wide || coarse.score <= 0 || res[i].score < min_score) return;
+    // Look-alike rooms: another place, clearly apart, that fits nearly as well.
+    so.min_score = o_.loop_wide_ambiguity * coarse.score;
+    so.exclude = coarse.pose, so.exclude_radius = o_.loop_wide_distinct, so.exclude_angle = M_PI;
+    if (correlative_search(*m.pyramid, points, guess, so).score > 0) res[i].score = 0;
   });
-  st_.loop_closures_tested += ids.size();
-  bool added = false;
+  (wide ? st_.loop_wide_searches : st_.loop_closures_tested) += ids.size();
+  std::vector<Edge> out;
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (res[i].score < o_.loop_min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio) continue;
+    if (res[i].score < min_score || res[i].eigen_ratio < o_.loop_min_eigen_ratio) continue;
+    if (res[i].score < relative * graph.local_score[k]) continue;
     Edge e;
     e.from = submaps[ids[i]].first, e.to = k, e.z = res[i].pose;
     e.sigma_xy = o_.loop_sigma_xy, e.sigma_phi = o_.loop_sigma_phi, e.loop = true;
-    added = confirm(graph, e) || added;
+    out.push_back(e);
+    if (wide) ++st_.loop_wide_matches;
   }
-  return added;
+  return out;
+}
+
+std::vector<CPose2D> ConstraintBuilder::pending_poses(const Graph& graph, int k) const {
+  const auto& est = graph.poses;
+  std::vector<CPose2D> out;
+  for (auto p = candidates_.rbegin(); p != candidates_.rend() && out.size() < 2; ++p) {
+    if (p->to == k || k - p->to > o_.loop_confirm_keyframes) continue;
+    const CPose2D pose = est[p->from] + p->z + ((-est[p->to]) + est[k]);
+    if ((pose - est[k]).norm() <= o_.loop_gate_xy) continue;  // the near search covers it
+    const auto same = [&](const CPose2D& q) { return (q - pose).norm() <= o_.loop_confirm_xy; };
+    if (std::none_of(out.begin(), out.end(), same)) out.push_back(pose);
+  }
+  return out;
+}
+
+std::vector<Edge> ConstraintBuilder::wide_search(const Graph& graph, Submaps& submaps, int k) {
+  const auto path = [&](const Submap& m) { return graph.travel[k] - graph.travel[m.first]; };
+  const auto linear = [&](const Submap& m) {
+    return std::min(o_.loop_wide_max_window, o_.loop_wide_xy + o_.loop_wide_per_m * path(m));
+  };
+  const Window wide = [&](const Submap& m) {
+    scan_matching::SearchWindow so;
+    so.linear = linear(m);
+    so.angular = std::min(M_PI, o_.loop_wide_angular + o_.loop_wide_angular_per_m * path(m));
+    so.angular_step = o_.loop_angular_step;
+    return so;
+  };
+  const auto ids = submaps.wide_candidates(graph, k, [&](int id) { return linear(submaps[id]); });
+  auto found = match(graph, submaps, k, graph.poses[k], ids, wide, o_.loop_wide_min_score, true);
+  submaps.release_pyramids(ids);
+  return found;
 }
 
 bool ConstraintBuilder::confirm(Graph& graph, const Edge& c) {

@@ -1,10 +1,12 @@
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "graph.hpp"
 #include "motion_prediction.hpp"
 #include "submaps.hpp"
 #include "slam/pose_graph/refine.hpp"
+#include "slam/scan_matching/branch_and_bound.hpp"
 
 namespace slam::pose_graph {
 
@@ -20,11 +22,23 @@ class ConstraintBuilder {
   /// length and the edge between them (odometry-weak when the match fails).
   void add_sequential(Graph& graph, int k) const;
 
-  /// Tries the nearest old submaps for keyframe k; adds the closures that
+  /// Tries the nearest old submaps for keyframe k, and those where a recent
+  /// unconfirmed closure puts it; where none matches, now and then every old
+  /// submap within the drift bound (the wide search). Adds the closures that
   /// are confirmed. True when one was added.
   bool add_loop_closures(Graph& graph, Submaps& submaps, int k);
 
  private:
+  using Window = std::function<scan_matching::SearchWindow(const Submap&)>;
+  /// Matches keyframe k, assumed at world pose `world`, against each submap
+  /// in its window; the matches that pass the score and geometry checks
+  /// (and, when `wide`, the ambiguity check).
+  std::vector<Edge> match(const Graph& graph, Submaps& submaps, int k, const mrpt::poses::CPose2D& world,
+                          const std::vector<int>& ids, const Window& window, double min_score, bool wide);
+  /// Where the recent closures that the estimate does not yet follow put keyframe k.
+  std::vector<mrpt::poses::CPose2D> pending_poses(const Graph& graph, int k) const;
+  std::vector<Edge> wide_search(const Graph& graph, Submaps& submaps, int k);
+
   /// A closure joins the graph once another one, from a different recent
   /// keyframe, predicts the same pose for it (through the sequential motion in
   /// between): one good-looking match alone is too often a look-alike place.
@@ -34,6 +48,7 @@ class ConstraintBuilder {
   const MotionPrediction& prediction_;
   RefineStats& st_;
   std::vector<Edge> candidates_;  // recent closures that passed the match checks
+  int misses_ = 0;                // loop searches in a row without a match
 };
 
 }  // namespace slam::pose_graph

@@ -32,6 +32,7 @@ struct Graph {
   std::vector<Keyframe> keyframes;
   std::vector<mrpt::poses::CPose2D> poses;  ///< one per keyframe added so far
   std::vector<double> travel;               ///< path length up to each keyframe added, m
+  std::vector<double> local_score;          ///< each keyframe's fit to its local map (sequential match score)
   std::vector<Edge> edges;
 };
 

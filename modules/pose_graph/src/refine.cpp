@@ -38,6 +38,7 @@ void build_graph(Graph& graph, const MotionPrediction& prediction, const RefineO
   ConstraintBuilder constraints(o, prediction, st);
   graph.poses.push_back(graph.keyframes[0].init);
   graph.travel.push_back(0.0);
+  graph.local_score.push_back(0.0);
   int last_opt = 0;
   bool pending = false;
   for (int k = 1; k < static_cast<int>(graph.keyframes.size()); ++k) {

@@ -26,16 +26,24 @@ void Submaps::add_if_complete(const Graph& graph, int k) {
   submaps_.push_back(std::move(s));
 }
 
-std::vector<int> Submaps::candidates(const Graph& graph, int k) const {
-  std::vector<std::pair<double, int>> near;
-  const CPose2D& pose = graph.poses[k];
+std::vector<int> Submaps::eligible(const Graph& graph, int k, const CPose2D& pose, std::vector<double>& distance) const {
+  std::vector<int> ids;
+  distance.clear();
   for (int s = 0; s < static_cast<int>(submaps_.size()); ++s) {
     const Submap& m = submaps_[s];
     if (m.last > k - o_.loop_min_gap) continue;
     const auto c = graph.poses[m.first] + mrpt::math::TPoint2D(m.centre.x, m.centre.y);
-    const double d = std::hypot(c.x - pose.x(), c.y - pose.y());
-    if (d < o_.loop_search_radius) near.emplace_back(d, s);
+    ids.push_back(s), distance.push_back(std::hypot(c.x - pose.x(), c.y - pose.y()));
   }
+  return ids;
+}
+
+std::vector<int> Submaps::candidates(const Graph& graph, int k, const CPose2D& pose) const {
+  std::vector<double> d;
+  const std::vector<int> all = eligible(graph, k, pose, d);
+  std::vector<std::pair<double, int>> near;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (d[i] < o_.loop_search_radius) near.emplace_back(d[i], all[i]);
   std::sort(near.begin(), near.end());
   if (static_cast<int>(near.size()) > o_.loop_max_candidates) near.resize(std::max(0, o_.loop_max_candidates));
   std::vector<int> ids;
@@ -58,6 +66,13 @@ void Submaps::ensure_pyramids(const std::vector<int>& ids) {
   while (static_cast<int>(cache_.size()) > std::max(o_.loop_cached_submaps, static_cast<int>(ids.size()))) {
     submaps_[cache_.front()].pyramid.reset();
     cache_.pop_front();
+  }
+}
+
+void Submaps::release_pyramids(const std::vector<int>& ids) {
+  for (int id : ids) {
+    cache_.erase(std::remove(cache_.begin(), cache_.end(), id), cache_.end());
+    submaps_[id].pyramid.reset();
   }
 }
 

@@ -60,16 +60,23 @@ SearchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, cons
     return sum * inv_n;
   };
 
+  auto excluded = [&](const Candidate& c) {
+    if (o.exclude_radius <= 0) return false;
+    const double dx = guess.x() + c.tx * res - o.exclude.x(), dy = guess.y() + c.ty * res - o.exclude.y();
+    const double da = std::remainder(guess.phi() + c.rot * o.angular_step - o.exclude.phi(), 2 * M_PI);
+    return dx * dx + dy * dy <= o.exclude_radius * o.exclude_radius && std::abs(da) <= o.exclude_angle;
+  };
   // Level h bounds every translation in [tx, tx + 2^h) x [ty, ty + 2^h); the
   // prior is <= 1, so the bounds hold for the weighted score as well.
   const int top = static_cast<int>(pyramid.size()) - 1;
-  double best_score = -1;
+  double best_score = o.min_score > 0 ? o.min_score : -1;
   Candidate winner{0, 0, 0, 0};
   std::function<void(std::vector<Candidate>&, int)> branch = [&](std::vector<Candidate>& cand, int h) {
     sort_desc(cand);
     for (const auto& c : cand) {
       if (c.score <= best_score) return;
       if (h == 0) {
+        if (excluded(c)) continue;
         const double s = c.score * prior(c.rot, c.tx, c.ty);
         if (s > best_score) best_score = s, winner = c;
         continue;
@@ -93,7 +100,8 @@ SearchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, cons
   branch(cand, top);
   best.pose = mrpt::poses::CPose2D(guess.x() + winner.tx * res, guess.y() + winner.ty * res,
                                    guess.phi() + winner.rot * o.angular_step);
-  best.score = best_score;
+  best.score = std::max(0.0, best_score);
+  if (o.min_score > 0 && best_score <= o.min_score) best.score = 0;
   return best;
 }
 

@@ -29,6 +29,8 @@ struct RefineStats {
   std::size_t loop_closures_tested = 0;   ///< candidate (keyframe, submap) matches run
   std::size_t loop_closures_accepted = 0; ///< passed score and degeneracy checks
   std::size_t loop_closures_rejected = 0; ///< later dropped as inconsistent with the graph
+  std::size_t loop_wide_searches = 0;     ///< (keyframe, submap) wide-window matches run
+  std::size_t loop_wide_matches = 0;      ///< ... that passed the score, geometry and ambiguity checks
   std::size_t optimizations = 0;
   std::vector<Closure> closures;          ///< the closures active after the final optimisation
   double seconds = 0;                     ///< wall time of refine_trajectory, of which:

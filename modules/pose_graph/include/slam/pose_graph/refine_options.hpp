@@ -22,9 +22,16 @@ struct RefineOptions {
   double loop_linear_window = 2.0, loop_gate_xy = 0.5, loop_gate_per_m = 0.10;
   double loop_angular_window = 0.35, loop_angular_step = 0.0175;
   int loop_branch_depth = 6, loop_cached_submaps = 24;
-  double loop_min_score = 0.55, loop_min_eigen_ratio = 0.10;
+  double loop_min_score = 0.55, loop_min_eigen_ratio = 0.10, loop_relative_score = 0;
   int loop_confirm_keyframes = 20;
   double loop_confirm_xy = 0.25, loop_confirm_phi = 0.05;
+  // Wide loop search where the near one finds nothing (0 = off)
+  int loop_wide_every = 0, loop_wide_candidates = 2, loop_wide_retry = 40;
+  double loop_wide_xy = 1.0, loop_wide_per_m = 0.03, loop_wide_max_window = 16;
+  double loop_wide_angular = 0.3, loop_wide_angular_per_m = 0.0005;
+  double loop_wide_min_score = 0.65, loop_wide_ambiguity = 0.9, loop_wide_distinct = 1.5;
+  double loop_wide_relative_score = 0.92;
+  bool loop_wide_follow = false;
   // Graph
   double sequential_sigma_xy = 0.02, sequential_sigma_phi = 0.0087;
   double odometry_sigma_xy = 0.10, odometry_sigma_phi = 0.05;
@@ -72,10 +79,24 @@ void declare_options(Keys& k, RefineOptions& o) {
   k.add("loop_branch_depth", o.loop_branch_depth, "Branch-and-bound levels (top step 2^depth cells).");
   k.add("loop_cached_submaps", o.loop_cached_submaps, "Submap grids kept in memory (rebuilt when needed again).");
   k.add("loop_min_score", o.loop_min_score, "Mean likelihood of the scan points to accept a closure.");
+  k.add("loop_relative_score", o.loop_relative_score, "A closure must score this fraction of the keyframe's own sequential match (0: no such bar).");
   k.add("loop_min_eigen_ratio", o.loop_min_eigen_ratio, "min/max eigenvalue of the translation information; rejects closures in featureless corridors.");
   k.add("loop_confirm_keyframes", o.loop_confirm_keyframes, "A closure needs a consistent second one within this many keyframes.");
   k.add("loop_confirm_xy", o.loop_confirm_xy, "m; agreement required between the two closures.");
   k.add("loop_confirm_phi", o.loop_confirm_phi, "rad; agreement required between the two closures.");
+  k.add("loop_wide_every", o.loop_wide_every, "Wide search on every n-th loop search that found no closure (0: off): every old submap the drift bound allows.");
+  k.add("loop_wide_candidates", o.loop_wide_candidates, "Submaps a wide search tries at most, nearest first (the per-keyframe budget).");
+  k.add("loop_wide_retry", o.loop_wide_retry, "Keyframes before a wide search tries the same submap again.");
+  k.add("loop_wide_xy", o.loop_wide_xy, "m; wide window: the estimate may be loop_wide_xy + loop_wide_per_m * path since the submap off...");
+  k.add("loop_wide_per_m", o.loop_wide_per_m, "... growing by this much per metre travelled (the drift bound of the sequential matches).");
+  k.add("loop_wide_max_window", o.loop_wide_max_window, "m; wide window cap (the time budget).");
+  k.add("loop_wide_angular", o.loop_wide_angular, "rad; wide window heading: +- this plus loop_wide_angular_per_m per metre, at most pi.");
+  k.add("loop_wide_angular_per_m", o.loop_wide_angular_per_m, "rad per metre travelled since the submap.");
+  k.add("loop_wide_min_score", o.loop_wide_min_score, "Mean likelihood of the scan points for a wide match (the window holds more look-alikes).");
+  k.add("loop_wide_ambiguity", o.loop_wide_ambiguity, "A wide match is dropped when another place scores this fraction of it...");
+  k.add("loop_wide_distinct", o.loop_wide_distinct, "... at least this many m away (look-alike rooms).");
+  k.add("loop_wide_relative_score", o.loop_wide_relative_score, "The same bar for wide matches (the larger of the two applies).");
+  k.add("loop_wide_follow", o.loop_wide_follow, "Look for a wide match's confirmation where it puts the next keyframes (else only independent matches confirm it).");
   k.add("sequential_sigma_xy", o.sequential_sigma_xy, "m; sequential edge std-dev.");
   k.add("sequential_sigma_phi", o.sequential_sigma_phi, "rad; sequential edge std-dev.");
   k.add("odometry_sigma_xy", o.odometry_sigma_xy, "m; edge std-dev when scan matching failed.");

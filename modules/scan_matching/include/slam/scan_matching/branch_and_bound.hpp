@@ -16,6 +16,16 @@ struct SearchWindow {
   double angular_step = 0.01;  ///< rad
   double prior_linear_sigma = 0;   ///< m; > 0: score *= Gaussian of the distance to the guess
   double prior_angular_sigma = 0;  ///< rad
+  /// > 0: only poses scoring above this count; branch and bound prunes
+  /// below it from the start (a wide window costs what its few good places
+  /// cost). None: the result keeps the guess with score 0.
+  double min_score = 0;
+  /// > 0: poses within this distance of `exclude` and within exclude_angle
+  /// of its heading are no candidates (the best match elsewhere: a second,
+  /// distinct place that fits as well means the first is ambiguous).
+  double exclude_radius = 0;  ///< m
+  double exclude_angle = 0;   ///< rad
+  mrpt::poses::CPose2D exclude;
 };
 
 struct SearchResult {
