@@ -9,28 +9,28 @@
 
 namespace slam::pipeline {
 
-rbpf::GridMap grid_from_occupancy(const io::OccupancyGrid& g, const rbpf::MapOptions& o,
+rbpf_slam::GridMap grid_from_occupancy(const io::OccupancyGrid& g, const rbpf_slam::MapOptions& o,
                                   std::vector<std::string>& warnings) {
-  rbpf::GridMap out(g.resolution);
+  rbpf_slam::GridMap out(g.resolution);
   const double u0 = g.origin_x / g.resolution, v0 = g.origin_y / g.resolution;
   const int cx0 = static_cast<int>(std::lround(u0)), cy0 = static_cast<int>(std::lround(v0));
   const double off = std::hypot(u0 - cx0, v0 - cy0) * g.resolution;
   if (off > 1e-3 * g.resolution)
     warnings.push_back(g.source + ": the map's origin lies off the " + std::to_string(g.resolution) +
                        " m cell lattice; its cells are shifted by " + std::to_string(off) + " m onto it");
-  const double lo = o.min_logodds * rbpf::GridMap::kScale, hi = o.max_logodds * rbpf::GridMap::kScale;
+  const double lo = o.min_logodds * rbpf_slam::GridMap::kScale, hi = o.max_logodds * rbpf_slam::GridMap::kScale;
   out.reserve(cx0, cy0, cx0 + g.width - 1, cy0 + g.height - 1);
   for (int j = 0; j < g.height; ++j)
     for (int i = 0; i < g.width; ++i) {
       const double p = std::clamp(static_cast<double>(g.at(i, j)), 1e-6, 1 - 1e-6);
-      const double l = std::clamp(std::log(p / (1 - p)) * rbpf::GridMap::kScale, lo, hi);
+      const double l = std::clamp(std::log(p / (1 - p)) * rbpf_slam::GridMap::kScale, lo, hi);
       const int v = static_cast<int>(std::lround(l));
       if (v != 0) out.add(cx0 + i, cy0 + j, v, static_cast<int>(std::lround(lo)), static_cast<int>(std::lround(hi)));
     }
   return out;
 }
 
-InitialMap load_initial_map(const std::string& path, const std::string& initial_pose, const rbpf::MapOptions& mo,
+InitialMap load_initial_map(const std::string& path, const std::string& initial_pose, const rbpf_slam::MapOptions& mo,
                             const LocalizeStageOptions& localize, const odometry::MotionNoise& noise,
                             const io::SensorLog& log, const std::vector<odometry::TimedPose>& odo,
                             std::vector<std::string>& warnings) {

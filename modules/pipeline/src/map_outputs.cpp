@@ -18,17 +18,17 @@ namespace fs = std::filesystem;
 
 
 // Log-odds of the cell under image pixel (col, row); row 0 is the top.
-int cell_at(const rbpf::GridMap& map, const io::GeoRef& g, int col, int row) {
+int cell_at(const rbpf_slam::GridMap& map, const io::GeoRef& g, int col, int row) {
   const int cx = static_cast<int>(std::lround(g.origin_x / g.resolution)) + col;
   const int cy = static_cast<int>(std::lround(g.origin_y / g.resolution)) + (g.height - 1 - row);
   return map.at(cx, cy);
 }
 
 // map_server trinary image: 0 occupied, 254 free, 205 unknown.
-std::vector<std::uint8_t> trinary(const rbpf::GridMap& map, const io::GeoRef& g) {
+std::vector<std::uint8_t> trinary(const rbpf_slam::GridMap& map, const io::GeoRef& g) {
   std::vector<std::uint8_t> px(static_cast<std::size_t>(g.width) * g.height, 205);
   constexpr double po = io::kOccupiedThreshold, pf = io::kFreeThreshold;
-  const double occ = std::log(po / (1 - po)) * rbpf::GridMap::kScale, fre = std::log(pf / (1 - pf)) * rbpf::GridMap::kScale;
+  const double occ = std::log(po / (1 - po)) * rbpf_slam::GridMap::kScale, fre = std::log(pf / (1 - pf)) * rbpf_slam::GridMap::kScale;
   for (int r = 0; r < g.height; ++r)
     for (int c = 0; c < g.width; ++c) {
       const int v = cell_at(map, g, c, r);
@@ -38,7 +38,7 @@ std::vector<std::uint8_t> trinary(const rbpf::GridMap& map, const io::GeoRef& g)
 }
 
 // Continuous grey (white free, black occupied, mid-grey unknown) as RGB.
-io::ColorImage grey_map(const rbpf::GridMap& map, const io::GeoRef& g) {
+io::ColorImage grey_map(const rbpf_slam::GridMap& map, const io::GeoRef& g) {
   io::ColorImage img;
   img.width = g.width;
   img.height = g.height;
@@ -46,7 +46,7 @@ io::ColorImage grey_map(const rbpf::GridMap& map, const io::GeoRef& g) {
   for (int r = 0; r < g.height; ++r)
     for (int c = 0; c < g.width; ++c) {
       const int v = cell_at(map, g, c, r);
-      const double p_occ = 1.0 / (1.0 + std::exp(-v / rbpf::GridMap::kScale));
+      const double p_occ = 1.0 / (1.0 + std::exp(-v / rbpf_slam::GridMap::kScale));
       const auto grey = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - p_occ)));
       std::uint8_t* px = &img.rgb[(static_cast<std::size_t>(r) * g.width + c) * 3];
       px[0] = px[1] = px[2] = grey;
@@ -56,7 +56,7 @@ io::ColorImage grey_map(const rbpf::GridMap& map, const io::GeoRef& g) {
 
 // Serialised in memory and written by io::write_gzip_file, which checks every
 // write and the close (MRPT's gzip file stream does not check the close).
-void write_gridmap(const std::string& path, const rbpf::GridMap& map) {
+void write_gridmap(const std::string& path, const rbpf_slam::GridMap& map) {
   mrpt::io::CMemoryStream buffer;
   const auto grid = map.to_mrpt();
   mrpt::serialization::archiveFrom(buffer) << grid;
@@ -66,7 +66,7 @@ void write_gridmap(const std::string& path, const rbpf::GridMap& map) {
 
 }  // namespace
 
-io::GeoRef map_georef(const rbpf::GridMap& map) {
+io::GeoRef map_georef(const rbpf_slam::GridMap& map) {
   io::GeoRef g;
   g.resolution = map.resolution();
   int x0 = 0, y0 = 0, x1 = 1, y1 = 1;
@@ -78,7 +78,7 @@ io::GeoRef map_georef(const rbpf::GridMap& map) {
   return g;
 }
 
-void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSlam& slam,
+void write_snapshot(const std::string& dir, std::size_t scan, const rbpf_slam::RbpfSlam& slam,
                     const std::vector<odometry::TimedPose>& dead_reckoning) {
   const auto& map = slam.best_map();
   const io::GeoRef g = map_georef(map);
@@ -91,7 +91,7 @@ void write_snapshot(const std::string& dir, std::size_t scan, const rbpf::RbpfSl
   io::write_color_png(dir + "snapshots/snapshot_" + std::to_string(scan) + ".png", img);
 }
 
-io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf::GridMap& map,
+io::GeoRef write_map_outputs(const std::string& dir_in, const rbpf_slam::GridMap& map,
                              const std::vector<odometry::TimedPose>& dead_reckoning,
                              const std::vector<odometry::TimedPose>& estimate, std::vector<std::uint8_t>* cells) {
   const std::string dir = dir_in + "/";

@@ -4,7 +4,7 @@
 
 #include "map_outputs.hpp"
 #include "slam/pose_graph/refine.hpp"
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 
 namespace slam::pipeline {
 namespace {
@@ -56,11 +56,11 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
   return r;
 }
 
-io::GeoRef rebuild_map(const rbpf::RbpfOptions& mapping, const io::SensorLog& log,
+io::GeoRef rebuild_map(const rbpf_slam::RbpfOptions& mapping, const io::SensorLog& log,
                        const std::vector<odometry::TimedPose>& trajectory,
                        const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
-                       const rbpf::GridMap* base_map, std::vector<std::uint8_t>* cells) {
-  const auto map = rbpf::map_from_trajectory(log.scans, poses_of(trajectory), mapping.map, mapping.match,
+                       const rbpf_slam::GridMap* base_map, std::vector<std::uint8_t>* cells) {
+  const auto map = rbpf_slam::map_from_trajectory(log.scans, poses_of(trajectory), mapping.map, mapping.match,
                                              mapping.update_distance, mapping.update_angle, base_map);
   return write_map_outputs(run.dir, map, odometry, trajectory, cells);
 }

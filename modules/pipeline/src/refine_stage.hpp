@@ -9,7 +9,7 @@
 #include "slam/pose_graph/refine.hpp"
 #include "stage.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 class GridMap;
 }
 
@@ -32,9 +32,9 @@ RefineStageResult run_refine_stage(const RefineStageOptions& o, const io::Sensor
 /// the filter would insert, with its map options) and writes it
 /// (write_map_outputs). Returns where it lies; `cells` (optional) gets its
 /// map.pgm's pixels.
-io::GeoRef rebuild_map(const rbpf::RbpfOptions& mapping, const io::SensorLog& log,
+io::GeoRef rebuild_map(const rbpf_slam::RbpfOptions& mapping, const io::SensorLog& log,
                        const std::vector<odometry::TimedPose>& trajectory,
                        const std::vector<odometry::TimedPose>& odometry, const RunContext& run,
-                       const rbpf::GridMap* base_map = nullptr, std::vector<std::uint8_t>* cells = nullptr);
+                       const rbpf_slam::GridMap* base_map = nullptr, std::vector<std::uint8_t>* cells = nullptr);
 
 }  // namespace slam::pipeline

@@ -17,7 +17,7 @@
 #include "slam/io/error.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/pipeline/recording.hpp"
-#include "slam/rbpf/rbpf_slam.hpp"
+#include "slam/rbpf_slam/rbpf_slam.hpp"
 #include "trajectory_output.hpp"
 
 namespace slam::pipeline {
@@ -39,7 +39,7 @@ Json ess_summary(std::vector<double> ess, std::size_t particles) {
   return j;
 }
 
-Json filter_summary(const rbpf::RbpfSlam& slam, std::size_t out_of_order, const io::GeoRef& g) {
+Json filter_summary(const rbpf_slam::RbpfSlam& slam, std::size_t out_of_order, const io::GeoRef& g) {
   const auto& st = slam.stats();
   Json j;
   j["particles"] = slam.particle_count();
@@ -89,7 +89,7 @@ double available_memory() {
 
 /// Width and height (m) of the box around the odometry and the beam end
 /// points seen from it: the least the filter's maps span. {-1, -1} without scans.
-std::pair<double, double> scan_extent(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+std::pair<double, double> scan_extent(const rbpf_slam::RbpfOptions& fo, const io::SensorLog& log,
                                       const std::vector<odometry::TimedPose>& odometry) {
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   auto add = [&](double x, double y) {
@@ -116,13 +116,13 @@ std::pair<double, double> scan_extent(const rbpf::RbpfOptions& fo, const io::Sen
 
 // Options no machine here can run (a billion particles, a micrometre grid)
 // are refused before anything is allocated, naming the key to change.
-void check_memory(const rbpf::RbpfOptions& fo, const io::SensorLog& log,
+void check_memory(const rbpf_slam::RbpfOptions& fo, const io::SensorLog& log,
                   const std::vector<odometry::TimedPose>& odometry) {
   const auto [w, h] = scan_extent(fo, log, odometry);
   if (w < 0) return;
-  const double need = rbpf::RbpfSlam::memory_lower_bound(fo, w, h), have = available_memory();
+  const double need = rbpf_slam::RbpfSlam::memory_lower_bound(fo, w, h), have = available_memory();
   if (need <= have) return;
-  const double particles_alone = rbpf::RbpfSlam::memory_lower_bound(fo, 0, 0);
+  const double particles_alone = rbpf_slam::RbpfSlam::memory_lower_bound(fo, 0, 0);
   char area[96];
   std::snprintf(area, sizeof area, "%.0f x %.0f m", w, h);
   if (particles_alone > have / 2)
@@ -143,7 +143,7 @@ SlamStageResult run_slam_stage(const SlamStageOptions& o, const odometry::Motion
                                const RunContext& run, const InitialMap* initial) {
   const auto t_start = Clock::now();
   check_memory(o.filter, log, odometry_at_scans);
-  rbpf::RbpfSlam slam(o.filter, noise);
+  rbpf_slam::RbpfSlam slam(o.filter, noise);
   if (initial) slam.start_from(initial->map, initial->pose);
   const std::string dir = run.dir + "/";
   std::filesystem::create_directories(dir);

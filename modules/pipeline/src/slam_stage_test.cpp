@@ -24,12 +24,12 @@ struct Input {
   std::vector<odometry::TimedPose> odometry;
 };
 Input straight_run(int n) {
-  const auto world = rbpf::test::synthetic_room();
+  const auto world = rbpf_slam::test::synthetic_room();
   Input in;
   in.log.source = "synthetic";
   for (int i = 0; i < n; ++i) {
     const CPose2D pose(2.0 + 0.02 * i, 1.5, 0.0);
-    in.log.scans.push_back(rbpf::test::synthetic_scan(world, pose));
+    in.log.scans.push_back(rbpf_slam::test::synthetic_scan(world, pose));
     in.odometry.push_back({10.0 + 0.1 * i, pose});
   }
   return in;

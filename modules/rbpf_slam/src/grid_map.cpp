@@ -1,4 +1,4 @@
-#include "slam/rbpf/grid_map.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 GridMap::GridMap(double resolution) : resolution_(resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("GridMap: resolution must be > 0");
@@ -144,4 +144,4 @@ mrpt::maps::COccupancyGridMap2D GridMap::to_mrpt() const {
   return m;
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

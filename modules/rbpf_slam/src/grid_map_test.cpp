@@ -1,13 +1,13 @@
-#include "slam/rbpf/grid_map.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 #include "synthetic_world.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 TEST(GridMap, GrowsInEveryDirectionAndReadsUnknownAsZero) {
@@ -76,4 +76,4 @@ TEST(MapUpdate, ClearsTheVisibleRoomAndMarksItsWalls) {
 }
 
 }  // namespace
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -2,12 +2,12 @@
 
 #include <cmath>
 
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 
 #include <algorithm>
 #include <limits>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 MapEvidence::MapEvidence(const GridMap& map, bool blur, double max_logodds)
     : map_(map), blur_(blur), scale_(1.0 / (16.0 * GridMap::kScale * std::max(1e-3, max_logodds))) {}
@@ -90,4 +90,4 @@ void HitMeanEvidence::evidence(const scan_matching::Point2* points, std::size_t 
   }
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

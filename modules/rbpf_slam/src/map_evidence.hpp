@@ -1,8 +1,8 @@
 #pragma once
-#include "slam/rbpf/grid_map.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
 #include "slam/scan_matching/grid.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// The filter's map as the refiner reads it: occupancy evidence max(0, L) / L_max
 /// of the log-odds cells (L_max the map's upper clamp), optionally 3x3
@@ -43,4 +43,4 @@ class HitMeanEvidence final : public scan_matching::Grid2D {
   double inv_s2_;   // 1 / sigma^2
 };
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

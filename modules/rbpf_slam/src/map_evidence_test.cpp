@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 #include "slam/scan_matching/refiner.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 using scan_matching::Point2;
@@ -101,4 +101,4 @@ TEST(MapEvidence, GradientMatchesFiniteDifferences) {
 }
 
 }  // namespace
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

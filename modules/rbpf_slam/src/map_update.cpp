@@ -1,4 +1,4 @@
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 namespace {
 
@@ -163,4 +163,4 @@ GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan
   return grid;
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -1,4 +1,4 @@
-#include "slam/rbpf/proposal.hpp"
+#include "slam/rbpf_slam/proposal.hpp"
 
 #include <Eigen/Dense>
 
@@ -9,7 +9,7 @@
 #include "map_evidence.hpp"
 #include "slam/scan_matching/refiner.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 using scan_matching::Point2;
 
@@ -264,4 +264,4 @@ mrpt::poses::CPose2D ProposalMatcher::sample(const Proposal& p, std::mt19937_64&
   return {p.mean.x() + d[0], p.mean.y() + d[1], p.mean.phi() + d[2]};
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

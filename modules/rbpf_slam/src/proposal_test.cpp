@@ -1,13 +1,13 @@
-#include "slam/rbpf/proposal.hpp"
+#include "slam/rbpf_slam/proposal.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
-#include "slam/rbpf/map_update.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
 #include "synthetic_world.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 using mrpt::poses::CPose2D;
@@ -117,4 +117,4 @@ TEST(ProposalMatcher, SamplesFollowTheFittedGaussian) {
 }
 
 }  // namespace
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

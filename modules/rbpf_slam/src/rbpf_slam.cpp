@@ -1,15 +1,15 @@
-#include "slam/rbpf/rbpf_slam.hpp"
+#include "slam/rbpf_slam/rbpf_slam.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-#include "slam/rbpf/map_update.hpp"
-#include "slam/rbpf/resampling.hpp"
+#include "slam/rbpf_slam/map_update.hpp"
+#include "slam/rbpf_slam/resampling.hpp"
 #include "slam/parallel/parallel.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -310,4 +310,4 @@ mrpt::poses::CPosePDFParticles RbpfSlam::particles() const {
   return pdf;
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -1,4 +1,4 @@
-#include "slam/rbpf/rbpf_slam.hpp"
+#include "slam/rbpf_slam/rbpf_slam.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "slam/parallel/parallel.hpp"
 #include "synthetic_world.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 using mrpt::poses::CPose2D;
@@ -323,4 +323,4 @@ TEST(RbpfSlam, AnImplausibleJumpIsAnErrorRaisedInAWorkerAndCaughtHere) {
 }
 
 }  // namespace
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -1,11 +1,11 @@
-#include "slam/rbpf/resampling.hpp"
+#include "slam/rbpf_slam/resampling.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 std::vector<double> normalized_weights(const std::vector<double>& log_weights) {
   std::vector<double> w(log_weights.size());
@@ -67,4 +67,4 @@ std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t a, std::uint64_t b) 
   return splitmix64(splitmix64(splitmix64(seed) ^ a) ^ b);
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -1,4 +1,4 @@
-#include "slam/rbpf/resampling.hpp"
+#include "slam/rbpf_slam/resampling.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 namespace {
 
 TEST(Resampling, NormalizesLogWeightsWithoutOverflow) {
@@ -50,4 +50,4 @@ TEST(Resampling, SeedStreamsAreDistinctAndStable) {
 }
 
 }  // namespace
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

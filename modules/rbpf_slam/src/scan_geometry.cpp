@@ -1,4 +1,4 @@
-#include "slam/rbpf/scan_geometry.hpp"
+#include "slam/rbpf_slam/scan_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "slam/scan_matching/scan_points.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 using scan_matching::BeamKind;
 
@@ -52,4 +52,4 @@ ScanGeometry make_scan_geometry(const mrpt::obs::CObservation2DRangeScan& scan, 
   return g;
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-namespace slam::rbpf::test {
+namespace slam::rbpf_slam::test {
 
 struct Segment {
   double x0, y0, x1, y1;
@@ -89,4 +89,4 @@ inline std::vector<mrpt::poses::CPose2D> loop_path(double step = 0.03) {
   return out;
 }
 
-}  // namespace slam::rbpf::test
+}  // namespace slam::rbpf_slam::test

@@ -6,7 +6,7 @@
 #include "slam/localization/options.hpp"
 #include "slam/pose_graph/consistency.hpp"
 #include "slam/pose_graph/refine_options.hpp"
-#include "slam/rbpf/options.hpp"
+#include "slam/rbpf_slam/options.hpp"
 #include "slam/texture/texture_builder.hpp"
 
 namespace slam::pipeline {
@@ -17,7 +17,7 @@ struct SlamStageOptions {
   int snapshot_every = 0;
   std::string initial_map;   ///< a saved map (.gridmap / map_server .yaml) to continue; empty = a new map
   std::string initial_pose;  ///< "X,Y,YAW": where the log starts in initial_map; empty = global localization
-  rbpf::RbpfOptions filter;
+  rbpf_slam::RbpfOptions filter;
   /// Called after each scan the filter processed, with the scans done so far
   /// (not an ini key: a hook for callers and tests).
   std::function<void(std::size_t)> after_scan;

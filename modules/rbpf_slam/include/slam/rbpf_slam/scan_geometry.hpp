@@ -3,10 +3,10 @@
 
 #include <vector>
 
-#include "slam/rbpf/options.hpp"
+#include "slam/rbpf_slam/options.hpp"
 #include "slam/scan_matching/point.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 using scan_matching::Point2;
 
@@ -26,4 +26,4 @@ struct ScanGeometry {
 ScanGeometry make_scan_geometry(const mrpt::obs::CObservation2DRangeScan& scan, const MapOptions& map,
                                 const MatchOptions& match);
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// floor() / ceil() to int without a libm call (exact for |v| < 2^31).
 inline int floor_int(double v) {
@@ -80,4 +80,4 @@ class GridMap {
   std::vector<std::shared_ptr<Tile>> tiles_;
 };
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -4,11 +4,11 @@
 
 #include <vector>
 
-#include "slam/rbpf/grid_map.hpp"
-#include "slam/rbpf/options.hpp"
-#include "slam/rbpf/scan_geometry.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
+#include "slam/rbpf_slam/options.hpp"
+#include "slam/rbpf_slam/scan_geometry.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// Log-odds update of `map` with one scan taken from body pose `pose`: every
 /// cell whose centre lies inside the polygon (lidar, free end 0, ..., free end
@@ -36,4 +36,4 @@ GridMap map_from_trajectory(const std::vector<mrpt::obs::CObservation2DRangeScan
                             const MatchOptions& match, double min_distance, double min_angle,
                             const GridMap* base = nullptr);
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

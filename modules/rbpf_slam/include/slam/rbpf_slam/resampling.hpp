@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// Linear weights summing to one from log-weights (max subtracted first, so
 /// no overflow). All -inf / NaN inputs give uniform weights.
@@ -27,4 +27,4 @@ std::vector<std::size_t> resample(const std::vector<double>& weights, std::size_
 std::uint64_t splitmix64(std::uint64_t x);
 std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -5,11 +5,11 @@
 #include <random>
 #include <vector>
 
-#include "slam/rbpf/grid_map.hpp"
-#include "slam/rbpf/options.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
+#include "slam/rbpf_slam/options.hpp"
 #include "slam/scan_matching/point.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// One particle's improved proposal: the score surface of its scan against
 /// its map around the predicted pose, summarised.
@@ -70,4 +70,4 @@ class ProposalMatcher {
   int theta_steps_;  // rotation window in steps (+-)
 };
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

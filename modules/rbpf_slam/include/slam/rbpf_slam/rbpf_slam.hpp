@@ -10,12 +10,12 @@
 
 #include "slam/odometry/motion_model.hpp"
 #include "slam/odometry/wheel_odometry.hpp"
-#include "slam/rbpf/grid_map.hpp"
-#include "slam/rbpf/options.hpp"
-#include "slam/rbpf/scan_geometry.hpp"
-#include "slam/rbpf/proposal.hpp"
+#include "slam/rbpf_slam/grid_map.hpp"
+#include "slam/rbpf_slam/options.hpp"
+#include "slam/rbpf_slam/scan_geometry.hpp"
+#include "slam/rbpf_slam/proposal.hpp"
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// One lidar stamp: the odometry pose at the scan stamp and the scan.
 struct ScanInput {
@@ -124,4 +124,4 @@ class RbpfSlam {
   std::vector<char> failed_;      // per particle, this update: the match failed
 };
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam

@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <string>
 
-namespace slam::rbpf {
+namespace slam::rbpf_slam {
 
 /// Occupancy grid: log-odds per cell, updated by ray casting each scan.
 struct MapOptions {
@@ -101,4 +101,4 @@ void declare_options(Keys& k, RbpfOptions& o) {
   declare_options(k, o.match);
 }
 
-}  // namespace slam::rbpf
+}  // namespace slam::rbpf_slam
