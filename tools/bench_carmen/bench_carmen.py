@@ -219,10 +219,10 @@ def main():
             f"| {r['peak_rss_mib']:.0f} | {fmt(r.get('final'))}{filt_t} | {fmr(r.get('final'))}{filt_r} | {ratio} |")
     # The filter alone (trajectory_filter.tum, its stage's seconds) beside the refined result and MRPT.
     lines += ["", "Filter alone beside the refined result (relation metric; FR079 also at the laser's pose):", "",
-              "| data set | tool | seed | filter trans m | filter rot deg | filter s | filter x real time "
+              "| data set | tool | input | seed | filter trans m | filter rot deg | filter s | filter x real time "
               "| refined trans m | refined rot deg | laser: filter / refined trans m | resamplings "
               "| median ESS / N | ancestors 100 updates back |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r.get("failed"):
             continue
@@ -238,8 +238,8 @@ def main():
         ess = (st.get("ess_summary") or {}).get("median_fraction")
         anc = (st.get("distinct_ancestors") or {}).get("100_updates_back")
         lines.append(
-            f"| {r['set']} | {r['tool']} | {r.get('seed', '')} | {f['trans_m']:.4f} | {f['rot_deg']:.3f} "
-            if f else f"| {r['set']} | {r['tool']} | {r.get('seed', '')} | | ")
+            f"| {r['set']} | {r['tool']} | {r.get('input', '')} | {r.get('seed', '')} | {f['trans_m']:.4f} "
+            f"| {f['rot_deg']:.3f} " if f else f"| {r['set']} | {r['tool']} | {r.get('input', '')} | {r.get('seed', '')} | | ")
         lines[-1] += (f"| {slam_s:.1f} | {r['data_s'] / slam_s:.0f} " if slam_s else "| | ") + \
             (f"| {fin['trans_m']:.4f} | {fin['rot_deg']:.3f} " if fin else "| n/a | n/a ") + \
             f"| {laser_cell} | {st.get('resample_count', '')} | " + \
