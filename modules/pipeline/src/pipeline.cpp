@@ -78,28 +78,27 @@ Json closure_residuals(const std::vector<pose_graph::Closure>& closures,
   return out;
 }
 
-/// The filter over the scans, then the pose graph and the map rebuilt on it;
-/// the map check scores the filter's map and the refined one, and keeps the
-/// refinement only when it does not make the map contradict itself more.
-void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
-  const auto& log = rec.log;
-  run.estimate = rec.dead_reckoning;  // replaced by the stages that run
-  const bool with_lidar = c.input.use_lidar && !log.scans.empty();
-  if (!c.localize.map.empty()) return localize_on_map(c, rec, ctx, run);
-  // [slam] initial_map: the filter continues a saved map, from where the log starts in it.
+/// [slam] initial_map: the filter continues a saved map, from where the log starts in it.
+std::optional<InitialMap> continue_initial_map(const Config& c, Recording& rec, bool with_lidar, Run& run) {
   std::optional<InitialMap> initial;
   if (c.slam.enabled && with_lidar && !c.slam.initial_map.empty()) {
     std::vector<std::string> ws;
     initial = load_initial_map(c.slam.initial_map, c.slam.initial_pose, c.slam.filter.map, c.localize, c.motion_noise,
-                               log, rec.dead_reckoning, ws);
+                               rec.log, rec.dead_reckoning, ws);
     warn(c, rec, ws);
     run.stages["initial_map_s"] = initial->seconds;
     if (!c.quiet)
       std::cerr << "continuing " << c.slam.initial_map << " from " << initial->pose << " (" << initial->found_by
                 << ")\n";
   }
+  return initial;
+}
+
+/// The particle filter's trajectory and map, or a warning saying why there is none.
+void run_filter(const Config& c, Recording& rec, const RunContext& ctx, bool with_lidar, const InitialMap* initial,
+                Run& run) {
   if (c.slam.enabled && with_lidar) {
-    auto slam = run_slam_stage(c.slam, c.motion_noise, log, rec.dead_reckoning, ctx, initial ? &*initial : nullptr);
+    auto slam = run_slam_stage(c.slam, c.motion_noise, rec.log, rec.dead_reckoning, ctx, initial);
     run.estimate = std::move(slam.trajectory);
     // Stopped early, the estimate covers the scans processed: so does the odometry beside it.
     if (ctx.stopped() && rec.dead_reckoning.size() > run.estimate.size()) rec.dead_reckoning.resize(run.estimate.size());
@@ -112,6 +111,100 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
                   ": no SLAM, the estimate is dead reckoning; not written: map.png, map.pgm, map.yaml, "
                   "map.gridmap, trajectory_online.tum" + (c.slam.snapshot_every > 0 ? ", snapshots/" : "")});
   }
+}
+
+/// The pose-graph refinement of the filter's trajectory and the map check's view of it.
+struct Refinement {
+  bool ran = false;
+  bool kept = false;
+  double filter_off = 0;  // share of the refinement's closures the filter's trajectory misses by more than 1 m
+  RefineStageResult result;
+  MapScore score;
+};
+
+/// Refines the filter's trajectory; with the check, decides whether the
+/// refinement is kept, and rebuilds the map on it when it is.
+void refine_filter_trajectory(const Config& c, Recording& rec, const RunContext& ctx, const rbpf_slam::GridMap* initial,
+                              bool check, const MapScore& filter_score, Refinement& refined, Run& run) {
+  const auto& log = rec.log;
+  bool filter_unclosed = false;
+  io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
+  refined.result = run_refine_stage(c.refine, log, run.estimate, rec.dead_reckoning);
+  run.stages["refine_s"] = refined.result.seconds;
+  run.stages["peak_after_refine_mib"] = peak_rss_mib();
+  run.refine = std::move(refined.result.summary);
+  if (check) {
+    refined.score = score_map(c.check, log, refined.result.trajectory);
+    refined.filter_off = closures_missed(refined.result.closures, run.estimate);
+    run.refine["largest_closure_residuals"] = closure_residuals(refined.result.closures, refined.result.trajectory, 5);
+    run.refine["filter_closure_residuals"] = closure_residuals(refined.result.closures, run.estimate, 5);
+    run.refine["filter_closures_off_by_1m_share"] = refined.filter_off;
+    filter_unclosed = refined.filter_off > c.check.unclosed_share;
+  }
+  refined.kept = !check || keep_refined(c.check, filter_score, refined.score, refined.filter_off);
+  if (check) {
+    if (refined.kept && refined.score.suspect(c.check) && filter_unclosed &&
+        !keep_refined(c.check, filter_score, refined.score))
+      run.verdicts.push_back(
+          "refine: the refined map contradicts its own scans more than the filter's, but the filter's trajectory misses " +
+          std::to_string(std::lround(100 * refined.filter_off)) +
+          " % of the refinement's closures by more than 1 m (its loops are not closed): kept the refinement; both "
+          "count as suspect");
+  }
+  if (refined.kept) {
+    const auto t_map = Clock::now();
+    run.map_geo = rebuild_map(c.slam.filter, log, refined.result.trajectory, rec.dead_reckoning, ctx, initial,
+                              &run.map_cells);
+    run.stages["refined_map_s"] = seconds_since(t_map);
+    run.have_map = true;
+  }
+}
+
+/// The map check's verdict: the trajectory kept, whether the map is suspect, and why.
+void judge_map(const Config& c, const RunContext& ctx, const MapScore& filter_score, Refinement& refined, Run& run) {
+  if (refined.ran && !refined.kept) {
+    // A refinement that contradicts its own scans more than the filter's map
+    // did (a wrong closure) is not returned as the result.
+    io::write_tum(ctx.dir + "/trajectory_refined.tum", to_tum(refined.result.trajectory),
+                  "the rejected refinement (its map is less consistent than the filter's)");
+    char b[200];
+    std::snprintf(b, sizeof b, "%.1f %% excess against the filter's %.1f %%; the filter's trajectory misses %.0f %% of the refinement's closures by more than 1 m",
+                  100 * refined.score.report.excess(), 100 * filter_score.report.excess(), 100 * refined.filter_off);
+    run.verdicts.push_back("refine: the refined map contradicts its own scans more than the filter's (" + std::string(b) +
+                           "); kept the filter's trajectory and map (the refinement is in trajectory_refined.tum), which may not "
+                           "close its loops: the map counts as suspect");
+  }
+  const MapScore& final_score = refined.kept ? refined.score : filter_score;
+  if (refined.kept) run.estimate = std::move(refined.result.trajectory);
+  run.stages["check_s"] = filter_score.seconds + refined.score.seconds;
+  // A rejected refinement leaves the map suspect too: the filter's map may
+  // show no contradiction only because its revisits land where the first
+  // visit saw nothing (drift too large to close).
+  run.suspect = final_score.suspect(c.check) || (refined.ran && !refined.kept);
+  if (final_score.suspect(c.check))
+    run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
+                           ". Loops may be closed wrongly or not at all; check map.png near those scans");
+  if (run.suspect && !c.check.strict) run.verdicts.back() += " (--strict makes this exit code 3)";
+  run.consistency = {{"kept", refined.kept ? "refined" : "filter"},
+                     {"suspect", run.suspect},
+                     {"max_excess", c.check.max_excess},
+                     {"final", to_json(c.check, final_score, run.estimate)}};
+  if (refined.ran) {
+    run.consistency["filter"] = to_json(c.check, filter_score, run.estimate);
+    run.consistency["refined"] = to_json(c.check, refined.score, run.estimate);
+  }
+}
+
+/// The filter over the scans, then the pose graph and the map rebuilt on it;
+/// the map check scores the filter's map and the refined one, and keeps the
+/// refinement only when it does not make the map contradict itself more.
+void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx, Run& run) {
+  const auto& log = rec.log;
+  run.estimate = rec.dead_reckoning;  // replaced by the stages that run
+  const bool with_lidar = c.input.use_lidar && !log.scans.empty();
+  if (!c.localize.map.empty()) return localize_on_map(c, rec, ctx, run);
+  const std::optional<InitialMap> initial = continue_initial_map(c, rec, with_lidar, run);
+  run_filter(c, rec, ctx, with_lidar, initial ? &*initial : nullptr, run);
   const bool one_pose_per_scan = run.estimate.size() == log.scans.size() && rec.dead_reckoning.size() == log.scans.size();
   const bool run_slam = c.slam.enabled && with_lidar;
   if (c.refine.enabled && !(run_slam && !ctx.stopped() && one_pose_per_scan)) {
@@ -124,79 +217,17 @@ void estimate_trajectory(const Config& c, Recording& rec, const RunContext& ctx,
   }
   const bool check = c.check.enabled && c.slam.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
   if (!check && (!c.slam.enabled || !c.refine.enabled || !with_lidar || ctx.stopped() || !one_pose_per_scan)) return;
-  MapScore filter_score, refined_score;
+  MapScore filter_score;
   if (check) filter_score = score_map(c.check, log, run.estimate);
-  const bool refine = c.slam.enabled && c.refine.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
-  bool kept_refined = false, filter_unclosed = false;
-  double filter_off = 0;  // share of the refinement's closures the filter's trajectory misses by more than 1 m
-  RefineStageResult refined;
-  if (refine) {
-    io::write_tum(ctx.dir + "/trajectory_filter.tum", to_tum(run.estimate), "the filter's best particle, before refinement");
-    refined = run_refine_stage(c.refine, log, run.estimate, rec.dead_reckoning);
-    run.stages["refine_s"] = refined.seconds;
-    run.stages["peak_after_refine_mib"] = peak_rss_mib();
-    run.refine = std::move(refined.summary);
-    if (check) {
-      refined_score = score_map(c.check, log, refined.trajectory);
-      filter_off = closures_missed(refined.closures, run.estimate);
-      run.refine["largest_closure_residuals"] = closure_residuals(refined.closures, refined.trajectory, 5);
-      run.refine["filter_closure_residuals"] = closure_residuals(refined.closures, run.estimate, 5);
-      run.refine["filter_closures_off_by_1m_share"] = filter_off;
-      filter_unclosed = filter_off > c.check.unclosed_share;
-    }
-    kept_refined = !check || keep_refined(c.check, filter_score, refined_score, filter_off);
-    if (check) {
-      if (kept_refined && refined_score.suspect(c.check) && filter_unclosed &&
-          !keep_refined(c.check, filter_score, refined_score))
-        run.verdicts.push_back(
-            "refine: the refined map contradicts its own scans more than the filter's, but the filter's trajectory misses " +
-            std::to_string(std::lround(100 * filter_off)) +
-            " % of the refinement's closures by more than 1 m (its loops are not closed): kept the refinement; both "
-            "count as suspect");
-    }
-    if (kept_refined) {
-      const auto t_map = Clock::now();
-      run.map_geo = rebuild_map(c.slam.filter, log, refined.trajectory, rec.dead_reckoning, ctx,
-                                initial ? &initial->map : nullptr, &run.map_cells);
-      run.stages["refined_map_s"] = seconds_since(t_map);
-      run.have_map = true;
-    }
-  }
+  Refinement refined;
+  refined.ran = c.slam.enabled && c.refine.enabled && with_lidar && !ctx.stopped() && one_pose_per_scan;
+  if (refined.ran)
+    refine_filter_trajectory(c, rec, ctx, initial ? &initial->map : nullptr, check, filter_score, refined, run);
   if (!check) {
-    run.estimate = std::move(refined.trajectory);
+    run.estimate = std::move(refined.result.trajectory);
     return;
   }
-  if (refine && !kept_refined) {
-    // A refinement that contradicts its own scans more than the filter's map
-    // did (a wrong closure) is not returned as the result.
-    io::write_tum(ctx.dir + "/trajectory_refined.tum", to_tum(refined.trajectory),
-                  "the rejected refinement (its map is less consistent than the filter's)");
-    char b[200];
-    std::snprintf(b, sizeof b, "%.1f %% excess against the filter's %.1f %%; the filter's trajectory misses %.0f %% of the refinement's closures by more than 1 m",
-                  100 * refined_score.report.excess(), 100 * filter_score.report.excess(), 100 * filter_off);
-    run.verdicts.push_back("refine: the refined map contradicts its own scans more than the filter's (" + std::string(b) +
-                           "); kept the filter's trajectory and map (the refinement is in trajectory_refined.tum), which may not "
-                           "close its loops: the map counts as suspect");
-  }
-  const MapScore& final_score = kept_refined ? refined_score : filter_score;
-  if (kept_refined) run.estimate = std::move(refined.trajectory);
-  run.stages["check_s"] = filter_score.seconds + refined_score.seconds;
-  // A rejected refinement leaves the map suspect too: the filter's map may
-  // show no contradiction only because its revisits land where the first
-  // visit saw nothing (drift too large to close).
-  run.suspect = final_score.suspect(c.check) || (refine && !kept_refined);
-  if (final_score.suspect(c.check))
-    run.verdicts.push_back("map: suspect, it contradicts its own scans: " + describe(c.check, final_score, run.estimate) +
-                           ". Loops may be closed wrongly or not at all; check map.png near those scans");
-  if (run.suspect && !c.check.strict) run.verdicts.back() += " (--strict makes this exit code 3)";
-  run.consistency = {{"kept", kept_refined ? "refined" : "filter"},
-                     {"suspect", run.suspect},
-                     {"max_excess", c.check.max_excess},
-                     {"final", to_json(c.check, final_score, run.estimate)}};
-  if (refine) {
-    run.consistency["filter"] = to_json(c.check, filter_score, run.estimate);
-    run.consistency["refined"] = to_json(c.check, refined_score, run.estimate);
-  }
+  judge_map(c, ctx, filter_score, refined, run);
 }
 
 Json summary(const Config& c, const Recording& rec, const Run& run, bool interrupted, double total_s) {
