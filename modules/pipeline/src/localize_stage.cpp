@@ -236,192 +236,204 @@ bool find_start_pose(const FieldMap& map, const LocalizeStageOptions& o, const o
   return true;
 }
 
-LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
-                                       double expected_resolution, const io::SensorLog& log,
-                                       const std::vector<odometry::TimedPose>& odo, const RunContext& run) {
-  const auto t_start = Clock::now();
-  LocalizeStageResult result;
-  const std::string dir = run.dir + "/";
-  fs::create_directories(dir);
-  auto map = load_field_map(o.map, o.field, expected_resolution, result.warnings);
-  const double t_map = std::chrono::duration<double>(Clock::now() - t_start).count();
+namespace {
 
+// [localize] initial: tracking from a given pose; none, global localization.
+Start start_of(const LocalizeStageOptions& o, const FieldMap& map, std::vector<std::string>& warnings) {
   Start start;
   if (!o.initial.empty()) {
     start.global = false;
     start.pose = parse_pose("[localize] initial", o.initial);
     start.sigma_xy = o.initial_spread_xy;
     start.sigma_theta = o.initial_spread_yaw;
-    check_start_pose(*map, start.pose, "[localize] initial", result.warnings);
+    check_start_pose(map, start.pose, "[localize] initial", warnings);
   }
-  localization::LocalizerOptions lo = o.filter;
-  lo.seed = static_cast<unsigned long long>(o.seed);
+  return start;
+}
 
-  // Forward pass: the online estimate.
+// Forward pass: the online estimate (into `online`), with snapshots and progress.
+Pass run_forward(const FieldMap& map, const LocalizeStageOptions& o, const localization::LocalizerOptions& lo,
+                 const odometry::MotionNoise& noise, const io::SensorLog& log,
+                 const std::vector<odometry::TimedPose>& odo, const Start& start, const RunContext& run,
+                 const std::string& dir, std::vector<odometry::TimedPose>& online) {
   const std::size_t n = std::min(log.scans.size(), odo.size());
   if (n == 0) io::fail(log.source, "no scans to localize");
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   Progress progress("localize", n, !run.quiet);
-  std::vector<odometry::TimedPose> online;
   online.reserve(n);
   std::size_t done = 0;
-  const Pass fwd = run_pass(*map, lo, noise, log, odo, order, start, [&](const Localizer& loc, std::size_t i) {
+  Pass fwd = run_pass(map, lo, noise, log, odo, order, start, [&](const Localizer& loc, std::size_t i) {
     online.push_back({odo[i].t, loc.estimate().pose});
     if (o.snapshot_every > 0 && i % static_cast<std::size_t>(o.snapshot_every) == 0)
-      write_snapshot(dir, i, *map, loc, online);
+      write_snapshot(dir, i, map, loc, online);
     progress.update(++done);
     return !run.stopped();
   });
   progress.finish();
-  const double t_forward = std::chrono::duration<double>(Clock::now() - t_start).count() - t_map;
-  const std::size_t m = fwd.scans.size();
+  return fwd;
+}
 
-  // The trajectory: converged forward poses, backfilled stretches, the rest online.
-  std::vector<CPose2D> pose(fwd.pose.begin(), fwd.pose.end());
-  std::vector<char> vouched(fwd.converged.begin(), fwd.converged.end());
+// The trajectory: converged forward poses, backfilled stretches, the rest online.
+struct Backfilled {
+  std::vector<CPose2D> pose;
+  std::vector<char> vouched;  // converged forward, or tracked back from where it converged
   std::size_t backfilled = 0;
-  if (o.backfill) {
-    for (std::size_t b = 0; b < m; ++b) {
-      if (!fwd.converged[b] || (b > 0 && fwd.converged[b - 1])) continue;
-      // Scan b starts a converged stretch; fill the unconverged one before it.
-      std::size_t a = b;
-      while (a > 0 && !fwd.converged[a - 1]) --a;
-      for (const auto& [i, p] : track_back(*map, o, noise, log, odo, b, a, fwd.pose[b])) {
-        if (i == b) continue;
-        pose[i] = p;
-        vouched[i] = 1;
-        ++backfilled;
-      }
-    }
-  }
-  result.trajectory.reserve(m);
-  for (std::size_t i = 0; i < m; ++i) result.trajectory.push_back({odo[i].t, pose[i]});
+};
 
-  // What happened, for the summary and the warnings.
-  const auto& c = lo.convergence;
-  const double t0 = odo[0].t;
-  const double travelled = fwd.history.empty() ? 0 : fwd.history.back().distance;
-  std::vector<std::pair<const localization::ConvergenceEvent*, const localization::ConvergenceEvent*>> recoveries;
-  const localization::ConvergenceEvent* first = nullptr;
-  for (std::size_t k = 0; k < fwd.events.size(); ++k) {
-    const auto& e = fwd.events[k];
-    if (e.converged && !first) first = &e;
-    if (!e.converged) recoveries.emplace_back(&e, k + 1 < fwd.events.size() ? &fwd.events[k + 1] : nullptr);
-  }
-  double best_fit = 0, ambiguous_distance = 0, alike_distance = 0;
-  const localization::Estimate* alike = nullptr;  // the last update where two places looked alike
-  for (std::size_t k = 0; k < fwd.history.size(); ++k) {
-    const auto& e = fwd.history[k].estimate;
-    best_fit = std::max(best_fit, e.quality);
-    const double step = k > 0 ? fwd.history[k].distance - fwd.history[k - 1].distance : 0.0;
-    if (e.ambiguous && !e.converged) ambiguous_distance += step;
-    if (e.ambiguous && e.quality >= c.min_quality && std::abs(e.quality - e.second_quality) <= o.alike_fit) {
-      alike_distance += step;
-      alike = &e;
+Backfilled backfill_unconverged(const FieldMap& map, const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
+                                const io::SensorLog& log, const std::vector<odometry::TimedPose>& odo,
+                                const Pass& fwd) {
+  Backfilled out;
+  out.pose.assign(fwd.pose.begin(), fwd.pose.end());
+  out.vouched.assign(fwd.converged.begin(), fwd.converged.end());
+  if (!o.backfill) return out;
+  for (std::size_t b = 0; b < fwd.scans.size(); ++b) {
+    if (!fwd.converged[b] || (b > 0 && fwd.converged[b - 1])) continue;
+    // Scan b starts a converged stretch; fill the unconverged one before it.
+    std::size_t a = b;
+    while (a > 0 && !fwd.converged[a - 1]) --a;
+    for (const auto& [i, p] : track_back(map, o, noise, log, odo, b, a, fwd.pose[b])) {
+      if (i == b) continue;
+      out.pose[i] = p;
+      out.vouched[i] = 1;
+      ++out.backfilled;
     }
   }
-  // Augmented MCL's searches: stretches of updates that injected random particles.
-  struct Search {
-    const localization::UpdateRecord *from, *to;
-    std::size_t injected;
-  };
+  return out;
+}
+
+// Augmented MCL's searches: stretches of updates that injected random particles.
+struct Search {
+  const localization::UpdateRecord *from, *to;
+  std::size_t injected;
+};
+
+std::vector<Search> random_searches(const std::vector<localization::UpdateRecord>& history) {
   std::vector<Search> searches;
-  for (std::size_t k = 0; k < fwd.history.size(); ++k) {
-    const auto& r = fwd.history[k];
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const auto& r = history[k];
     if (r.injected == 0) continue;
-    if (!searches.empty() && searches.back().to == &fwd.history[k - 1]) {
+    if (!searches.empty() && searches.back().to == &history[k - 1]) {
       searches.back().to = &r;
       searches.back().injected += r.injected;
     } else {
       searches.push_back({&r, &r, r.injected});
     }
   }
-  const auto& last = fwd.last;
-  if (!first) {
-    result.warnings.push_back(
-        "never converged: after " + fixed(travelled, 1) + " m the heaviest cluster holds " + fixed(100 * last.weight, 0) +
+  return searches;
+}
+
+// What happened in the forward pass, for the summary and the warnings
+// (pointers into the pass).
+struct PassStory {
+  double travelled = 0;
+  const localization::ConvergenceEvent* first = nullptr;  // the first convergence
+  // Each loss of the robot, and where it was found again (null: never).
+  std::vector<std::pair<const localization::ConvergenceEvent*, const localization::ConvergenceEvent*>> recoveries;
+  double best_fit = 0, ambiguous_distance = 0, alike_distance = 0;
+  const localization::Estimate* alike = nullptr;  // the last update where two places looked alike
+  std::vector<Search> searches;
+};
+
+PassStory story_of(const Pass& fwd, const localization::ConvergenceOptions& c, const LocalizeStageOptions& o) {
+  PassStory s;
+  s.travelled = fwd.history.empty() ? 0 : fwd.history.back().distance;
+  for (std::size_t k = 0; k < fwd.events.size(); ++k) {
+    const auto& e = fwd.events[k];
+    if (e.converged && !s.first) s.first = &e;
+    if (!e.converged) s.recoveries.emplace_back(&e, k + 1 < fwd.events.size() ? &fwd.events[k + 1] : nullptr);
+  }
+  for (std::size_t k = 0; k < fwd.history.size(); ++k) {
+    const auto& e = fwd.history[k].estimate;
+    s.best_fit = std::max(s.best_fit, e.quality);
+    const double step = k > 0 ? fwd.history[k].distance - fwd.history[k - 1].distance : 0.0;
+    if (e.ambiguous && !e.converged) s.ambiguous_distance += step;
+    if (e.ambiguous && e.quality >= c.min_quality && std::abs(e.quality - e.second_quality) <= o.alike_fit) {
+      s.alike_distance += step;
+      s.alike = &e;
+    }
+  }
+  s.searches = random_searches(fwd.history);
+  return s;
+}
+
+void warn_about(const PassStory& s, const localization::Estimate& last, const localization::ConvergenceOptions& c,
+                const LocalizeStageOptions& o, double t0, std::vector<std::string>& warnings) {
+  if (!s.first) {
+    warnings.push_back(
+        "never converged: after " + fixed(s.travelled, 1) + " m the heaviest cluster holds " + fixed(100 * last.weight, 0) +
         " % of the weight (spread " + fixed(last.xy_std) + " m) and the map explains " + fixed(100 * last.quality, 0) +
         " % of the scan there; trajectory.tum holds the filter's best guess");
-    if (best_fit < c.min_quality)
-      result.warnings.push_back("the log never enters the map: at best the map explains " + fixed(100 * best_fit, 0) +
-                                " % of a scan (" + fixed(100 * c.min_quality, 0) + " % needed); is " + o.map +
-                                " the map of this log?");
+    if (s.best_fit < c.min_quality)
+      warnings.push_back("the log never enters the map: at best the map explains " + fixed(100 * s.best_fit, 0) +
+                         " % of a scan (" + fixed(100 * c.min_quality, 0) + " % needed); is " + o.map +
+                         " the map of this log?");
   }
   if (last.ambiguous && !last.converged)
-    result.warnings.push_back("ambiguous: two clusters, at " + pose_text(last.pose) + " with " +
-                              fixed(100 * last.weight, 0) + " % of the weight and at " + pose_text(last.second) +
-                              " with " + fixed(100 * last.second_weight, 0) +
-                              " %: the map looks the same from both (a symmetric building?)");
-  else if (alike_distance >= o.alike_distance)
-    result.warnings.push_back(
+    warnings.push_back("ambiguous: two clusters, at " + pose_text(last.pose) + " with " + fixed(100 * last.weight, 0) +
+                       " % of the weight and at " + pose_text(last.second) + " with " +
+                       fixed(100 * last.second_weight, 0) +
+                       " %: the map looks the same from both (a symmetric building?)");
+  else if (s.alike_distance >= o.alike_distance)
+    warnings.push_back(
         "ambiguous: two clusters explained the scans alike (fits within " + fixed(100 * o.alike_fit, 0) +
-        " %) for " + fixed(alike_distance, 1) + " m, last at " + pose_text(alike->pose) + " and " +
-        pose_text(alike->second) + "; the filter then chose " + pose_text(last.pose) +
+        " %) for " + fixed(s.alike_distance, 1) + " m, last at " + pose_text(s.alike->pose) + " and " +
+        pose_text(s.alike->second) + "; the filter then chose " + pose_text(last.pose) +
         " on small differences of the map: the building may look the same from both");
-  for (const auto& [lost, found] : recoveries) {
+  for (const auto& [lost, found] : s.recoveries) {
     if (found) continue;
-    result.warnings.push_back("lost the robot at " + fixed(lost->t - t0, 1) + " s (" + fixed(lost->distance, 1) +
-                              " m) and did not find it again");
+    warnings.push_back("lost the robot at " + fixed(lost->t - t0, 1) + " s (" + fixed(lost->distance, 1) +
+                       " m) and did not find it again");
   }
-  if (!run.quiet) {
-    std::cerr << "localize: " << m << " scans, " << fwd.history.size() << " updates, ";
-    if (first) std::cerr << "converged after " << fixed(first->t - t0, 1) << " s / " << fixed(first->distance, 2) << " m";
-    else std::cerr << "never converged";
-    std::cerr << ", " << recoveries.size() << " time(s) lost, " << searches.size() << " search(es) with random particles, "
-              << fixed(t_forward, 2) << " s\n";
-  }
+}
 
-  // Outputs.
-  result.map_geo = georef(map->grid());
-  {
-    io::ColorImage img = map_image(map->grid());
-    io::draw_polylines(img, result.map_geo, {polyline(result.trajectory, {220, 0, 0}, 2)});
-    if (first) {
-      const auto& p = fwd.pose[fwd.update_scan[first->update]];  // forward: visit order = scan order
-      io::draw_points(img, result.map_geo, {{p.x(), p.y()}}, {0, 170, 0}, 4);
-    }
-    io::write_color_png(dir + "map.png", img);
-  }
-  io::write_tum(dir + "trajectory_online.tum", to_tum(online), "localization: the estimate as known at each stamp");
+void print_story(const Pass& fwd, const PassStory& s, double t0, double t_forward) {
+  std::cerr << "localize: " << fwd.scans.size() << " scans, " << fwd.history.size() << " updates, ";
+  if (s.first) std::cerr << "converged after " << fixed(s.first->t - t0, 1) << " s / " << fixed(s.first->distance, 2) << " m";
+  else std::cerr << "never converged";
+  std::cerr << ", " << s.recoveries.size() << " time(s) lost, " << s.searches.size() << " search(es) with random particles, "
+            << fixed(t_forward, 2) << " s\n";
+}
 
-  result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-  const double data_s = odo[m - 1].t - t0;
-  const auto& g = map->grid();
-  Json j;
-  j["map"] = o.map;
-  j["map_info"] = {{"resolution", g.resolution}, {"width", g.width}, {"height", g.height}, {"origin_x", g.origin_x},
-                   {"origin_y", g.origin_y}, {"obstacle_cells", map->obstacle_cells()},
-                   {"free_area_m2", map->free_area()}};
-  j["mode"] = start.global ? "global" : "tracking";
-  if (!start.global) j["initial"] = {start.pose.x(), start.pose.y(), start.pose.phi()};
-  j["scans"] = m;
-  j["updates"] = fwd.history.size();
-  j["converged"] = first != nullptr;
-  j["convergence"] = Json::object();
-  if (first)
-    j["convergence"] = {{"time_s", first->t - t0}, {"distance_m", first->distance}, {"stamp", first->t},
-                        {"update", first->update}, {"scan", fwd.update_scan[first->update]}};
-  j["converged_at_end"] = last.converged;
-  j["ambiguous_distance_m"] = ambiguous_distance;
-  j["alike_distance_m"] = alike_distance;
-  // Kidnappings and other losses as augmented MCL saw them: where the scans
-  // stopped fitting, how many random particles it took and how far it went.
-  j["searches"] = Json::array();
-  for (const auto& sr : searches)
-    j["searches"].push_back({{"time_s", sr.from->t - t0}, {"distance_m", sr.from->distance},
-                             {"end_time_s", sr.to->t - t0}, {"end_distance_m", sr.to->distance},
-                             {"injected", sr.injected}});
-  j["lost"] = Json::array();
-  for (const auto& [lost, found] : recoveries) {
+// map.png: the map with the trajectory, and where the filter first converged.
+void write_map_image(const std::string& dir, const FieldMap& map, const io::GeoRef& geo,
+                     const std::vector<odometry::TimedPose>& trajectory, const Pass& fwd, const PassStory& s) {
+  io::ColorImage img = map_image(map.grid());
+  io::draw_polylines(img, geo, {polyline(trajectory, {220, 0, 0}, 2)});
+  if (s.first) {
+    const auto& p = fwd.pose[fwd.update_scan[s.first->update]];  // forward: visit order = scan order
+    io::draw_points(img, geo, {{p.x(), p.y()}}, {0, 170, 0}, 4);
+  }
+  io::write_color_png(dir + "map.png", img);
+}
+
+// Kidnappings and other losses as augmented MCL saw them: where the scans
+// stopped fitting, how many random particles it took and how far it went.
+Json searches_json(const PassStory& s, double t0) {
+  Json out = Json::array();
+  for (const auto& sr : s.searches)
+    out.push_back({{"time_s", sr.from->t - t0}, {"distance_m", sr.from->distance},
+                   {"end_time_s", sr.to->t - t0}, {"end_distance_m", sr.to->distance},
+                   {"injected", sr.injected}});
+  return out;
+}
+
+Json lost_json(const PassStory& s, double t0) {
+  Json out = Json::array();
+  for (const auto& [lost, found] : s.recoveries) {
     Json l = {{"time_s", lost->t - t0}, {"distance_m", lost->distance}, {"recovered", found != nullptr}};
     if (found) {
       l["recovered_time_s"] = found->t - t0;
       l["recovered_distance_m"] = found->distance;
       l["recovery_m"] = found->distance - lost->distance;
     }
-    j["lost"].push_back(l);
+    out.push_back(l);
   }
+  return out;
+}
+
+Json final_json(const localization::Estimate& last) {
   Json fin = {{"pose", {last.pose.x(), last.pose.y(), last.pose.phi()}}, {"xy_std", last.xy_std},
               {"yaw_std", last.theta_std}, {"weight", last.weight}, {"fit", last.quality},
               {"clusters", last.clusters}, {"ambiguous", last.ambiguous}};
@@ -430,17 +442,17 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
     fin["second_weight"] = last.second_weight;
     fin["second_fit"] = last.second_quality;
   }
-  j["final"] = fin;
-  j["best_fit"] = best_fit;
-  j["backfilled_scans"] = backfilled;
-  j["unvouched_scans"] = std::count(vouched.begin(), vouched.end(), 0);
-  // Per update: time since the first scan, odometry travel, particles, fit,
-  // random particles injected; the main place's share of the belief, the
-  // next place's, the rivals followed.
+  return fin;
+}
+
+// Per update: time since the first scan, odometry travel, particles, fit,
+// random particles injected; the main place's share of the belief, the
+// next place's, the rivals followed.
+Json per_update_json(const std::vector<localization::UpdateRecord>& history, double t0) {
   Json per = {{"time_s", Json::array()}, {"distance_m", Json::array()}, {"particles", Json::array()},
               {"fit", Json::array()},    {"injected", Json::array()},   {"weight", Json::array()},
               {"second_weight", Json::array()}, {"rivals", Json::array()}, {"cloud_fit", Json::array()}, {"coasting", Json::array()}};
-  for (const auto& r : fwd.history) {
+  for (const auto& r : history) {
     per["time_s"].push_back(r.t - t0), per["distance_m"].push_back(r.distance);
     per["particles"].push_back(r.particles), per["fit"].push_back(r.estimate.quality);
     per["cloud_fit"].push_back(r.quality);
@@ -448,16 +460,92 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
     per["injected"].push_back(r.injected), per["weight"].push_back(r.estimate.weight);
     per["second_weight"].push_back(r.estimate.second_weight), per["rivals"].push_back(r.estimate.rivals);
   }
-  j["per_update"] = per;
+  return per;
+}
+
+// Seconds: of data, loading the map, the forward pass.
+struct Timing {
+  double data_s = 0, map_s = 0, forward_s = 0;
+};
+
+// summary.json's "localization" object.
+Json summary_json(const LocalizeStageOptions& o, const FieldMap& map, const Start& start, const Pass& fwd,
+                  const PassStory& s, const Backfilled& traj, const Timing& timing, const LocalizeStageResult& result,
+                  double t0) {
+  const auto& g = map.grid();
+  const auto& last = fwd.last;
+  Json j;
+  j["map"] = o.map;
+  j["map_info"] = {{"resolution", g.resolution}, {"width", g.width}, {"height", g.height}, {"origin_x", g.origin_x},
+                   {"origin_y", g.origin_y}, {"obstacle_cells", map.obstacle_cells()},
+                   {"free_area_m2", map.free_area()}};
+  j["mode"] = start.global ? "global" : "tracking";
+  if (!start.global) j["initial"] = {start.pose.x(), start.pose.y(), start.pose.phi()};
+  j["scans"] = fwd.scans.size();
+  j["updates"] = fwd.history.size();
+  j["converged"] = s.first != nullptr;
+  j["convergence"] = Json::object();
+  if (s.first)
+    j["convergence"] = {{"time_s", s.first->t - t0}, {"distance_m", s.first->distance}, {"stamp", s.first->t},
+                        {"update", s.first->update}, {"scan", fwd.update_scan[s.first->update]}};
+  j["converged_at_end"] = last.converged;
+  j["ambiguous_distance_m"] = s.ambiguous_distance;
+  j["alike_distance_m"] = s.alike_distance;
+  j["searches"] = searches_json(s, t0);
+  j["lost"] = lost_json(s, t0);
+  j["final"] = final_json(last);
+  j["best_fit"] = s.best_fit;
+  j["backfilled_scans"] = traj.backfilled;
+  j["unvouched_scans"] = std::count(traj.vouched.begin(), traj.vouched.end(), 0);
+  j["per_update"] = per_update_json(fwd.history, t0);
   j["final_particles"] = fwd.final_particles;
-  j["distance_m"] = travelled;
-  j["data_s"] = data_s;
-  j["map_s"] = t_map;
-  j["forward_s"] = t_forward;
+  j["distance_m"] = s.travelled;
+  j["data_s"] = timing.data_s;
+  j["map_s"] = timing.map_s;
+  j["forward_s"] = timing.forward_s;
   j["seconds"] = result.seconds;
-  j["x_real_time"] = result.seconds > 0 ? data_s / result.seconds : 0.0;
+  j["x_real_time"] = result.seconds > 0 ? timing.data_s / result.seconds : 0.0;
   j["warnings"] = result.warnings;
-  result.summary = std::move(j);
+  return j;
+}
+
+}  // namespace
+
+LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
+                                       double expected_resolution, const io::SensorLog& log,
+                                       const std::vector<odometry::TimedPose>& odo, const RunContext& run) {
+  const auto t_start = Clock::now();
+  LocalizeStageResult result;
+  const std::string dir = run.dir + "/";
+  fs::create_directories(dir);
+  auto map = load_field_map(o.map, o.field, expected_resolution, result.warnings);
+  Timing timing;
+  timing.map_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+
+  const Start start = start_of(o, *map, result.warnings);
+  localization::LocalizerOptions lo = o.filter;
+  lo.seed = static_cast<unsigned long long>(o.seed);
+  std::vector<odometry::TimedPose> online;
+  const Pass fwd = run_forward(*map, o, lo, noise, log, odo, start, run, dir, online);
+  timing.forward_s = std::chrono::duration<double>(Clock::now() - t_start).count() - timing.map_s;
+  const std::size_t m = fwd.scans.size();
+
+  const Backfilled traj = backfill_unconverged(*map, o, noise, log, odo, fwd);
+  result.trajectory.reserve(m);
+  for (std::size_t i = 0; i < m; ++i) result.trajectory.push_back({odo[i].t, traj.pose[i]});
+
+  const double t0 = odo[0].t;
+  const PassStory story = story_of(fwd, lo.convergence, o);
+  warn_about(story, fwd.last, lo.convergence, o, t0, result.warnings);
+  if (!run.quiet) print_story(fwd, story, t0, timing.forward_s);
+
+  result.map_geo = georef(map->grid());
+  write_map_image(dir, *map, result.map_geo, result.trajectory, fwd, story);
+  io::write_tum(dir + "trajectory_online.tum", to_tum(online), "localization: the estimate as known at each stamp");
+
+  result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  timing.data_s = odo[m - 1].t - t0;
+  result.summary = summary_json(o, *map, start, fwd, story, traj, timing, result, t0);
   return result;
 }
 
