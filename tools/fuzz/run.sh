@@ -2,10 +2,13 @@
 # Builds the libFuzzer targets (clang, ASan + UBSan) in their own build folder
 # and runs each for the given time with seed corpora made on the fly.
 #   tools/fuzz/run.sh [seconds per target, default 60]
+# SLAM_FUZZ_SEED (default 1) fixes libFuzzer's random seed, so a CI run is repeatable;
+# SLAM_FUZZ_SEED=0 lets libFuzzer pick one (a longer campaign off CI).
 # Exits non-zero if any target crashes, leaks, hangs or trips a sanitizer;
 # reproducers are kept as build-fuzz/run/crash-<target>-*.
 set -euo pipefail
 seconds="${1:-60}"
+seed="${SLAM_FUZZ_SEED:-1}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 build="${SLAM_FUZZ_BUILD_DIR:-$here/../../build-fuzz}"
 command -v clang++ >/dev/null || { echo "run.sh: clang++ not found (tools/setup.sh --with-fuzz)" >&2; exit 2; }
@@ -29,7 +32,7 @@ for target in npy npz carmen cdr png rawlog bag; do
   [ -f "$work/seeds/$target.dict" ] && dict=(-dict="$work/seeds/$target.dict")
   mkdir -p "$work/corpus-$target"
   echo "=== fuzz_$target for ${seconds}s"
-  if ! "$build/fuzz_$target" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=65536 \
+  if ! "$build/fuzz_$target" -max_total_time="$seconds" -seed="$seed" -timeout=20 -rss_limit_mb=2048 -max_len=65536 \
       -print_final_stats=1 "${dict[@]}" -artifact_prefix="$work/crash-$target-" \
       "$work/corpus-$target" "$work/seeds/$target" > "$work/fuzz_$target.log" 2>&1; then
     failed+=("$target")
