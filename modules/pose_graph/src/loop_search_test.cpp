@@ -71,14 +71,8 @@ TEST(WideLoopSearch, LookAlikeCorridorsAreNotMerged) {
   // window's cap (+- 8 m) would reach corridor A from corridor B, where
   // every scan fits perfectly. The path between them is too short to have
   // drifted 6 m (the drift bound per metre), so no such closure may be taken.
-  std::vector<Segment> w;
-  for (double y : {0.0, 6.0}) {
-    w.push_back({0, y - 1, 20, y - 1}), w.push_back({0, y + 1, 20, y + 1}), w.push_back({0, y - 1, 0, y + 1});
-    for (double x : {3.0, 8.0, 15.5}) add_box(w, x, y + 0.7, x + 0.4, y + 1);
-    for (double x : {5.5, 11.0, 18.0}) add_box(w, x, y - 1, x + 0.3, y - 0.6);
-  }
-  w.push_back({20, 1, 20, 5}), w.push_back({20, -1, 23, -1}), w.push_back({23, -1, 23, 7}), w.push_back({20, 7, 23, 7});
-  const auto truth = drive({{1, 0}, {21.5, 0}, {21.5, 6}, {1, 6}});
+  const auto w = twin_corridors();
+  const auto truth = twin_corridors_path();
   const auto odo = drifting_odometry(truth);
   RefineOptions o;
   o.loop_min_gap = 30, o.loop_wide_every = 1, o.loop_wide_candidates = 4, o.loop_wide_retry = 5;

@@ -106,4 +106,21 @@ inline std::vector<CPose2D> ring_path() {
   return drive({{1.5, 1.5}, {10.5, 1.5}, {10.5, 10.5}, {1.5, 10.5}, {1.5, 1.5}, {7.5, 1.5}});
 }
 
+// Two identical corridors 6 m apart, joined at their east end, with the same
+// pillars along the walls (they keep the matching well posed): every scan of
+// corridor B also fits corridor A perfectly, 6 m off.
+inline std::vector<Segment> twin_corridors() {
+  std::vector<Segment> w;
+  for (double y : {0.0, 6.0}) {
+    w.push_back({0, y - 1, 20, y - 1}), w.push_back({0, y + 1, 20, y + 1}), w.push_back({0, y - 1, 0, y + 1});
+    for (double x : {3.0, 8.0, 15.5}) add_box(w, x, y + 0.7, x + 0.4, y + 1);
+    for (double x : {5.5, 11.0, 18.0}) add_box(w, x, y - 1, x + 0.3, y - 0.6);
+  }
+  w.push_back({20, 1, 20, 5}), w.push_back({20, -1, 23, -1}), w.push_back({23, -1, 23, 7}), w.push_back({20, 7, 23, 7});
+  return w;
+}
+
+// Along corridor A, across the join, back along corridor B.
+inline std::vector<CPose2D> twin_corridors_path() { return drive({{1, 0}, {21.5, 0}, {21.5, 6}, {1, 6}}); }
+
 }  // namespace slam::pose_graph::test
