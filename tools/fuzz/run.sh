@@ -31,6 +31,12 @@ for target in npy npz carmen cdr png rawlog bag; do
   [ "$target" = npz ] && dict=(-dict="$work/seeds/npy.dict")
   [ -f "$work/seeds/$target.dict" ] && dict=(-dict="$work/seeds/$target.dict")
   mkdir -p "$work/corpus-$target"
+  # Past findings (tools/fuzz/findings/<target>-*) are replayed first, so a fixed one stays fixed.
+  findings=("$here/findings/$target"-*)
+  if [ -e "${findings[0]}" ] && ! "$build/fuzz_$target" "${findings[@]}" > "$work/findings_$target.log" 2>&1; then
+    failed+=("$target (a past finding)")
+    tail -n 40 "$work/findings_$target.log"
+  fi
   echo "=== fuzz_$target for ${seconds}s"
   if ! "$build/fuzz_$target" -max_total_time="$seconds" -seed="$seed" -timeout=20 -rss_limit_mb=2048 -max_len=65536 \
       -print_final_stats=1 "${dict[@]}" -artifact_prefix="$work/crash-$target-" \

@@ -27,19 +27,23 @@ void write_mat(const std::string& path, const cv::Mat& m) {
   write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-// OpenCV sizes its buffer from the PNG header before it reads any data, so
-// a corrupt header can ask for gigabytes: a header declaring more pixels than
-// the file can hold at deflate's best ratio is refused first.
+// cv::imread picks its decoder by sniffing the content, so a damaged frame
+// can reach a reader for another format (a fuzzed file went to GDCM's DICOM
+// reader, which asserts and aborts): anything without PNG's signature and
+// IHDR is refused here. OpenCV also sizes its buffer from the header before
+// it reads any data, so a header declaring more pixels than the file can hold
+// at deflate's best ratio is refused first.
 void check_png_header(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return;
+  if (!f) fail(path, "cannot open image");
   unsigned char h[26] = {};
   const bool whole = std::fread(h, 1, sizeof h, f) == sizeof h;
   std::fseek(f, 0, SEEK_END);
   const long file_size = std::ftell(f);
   std::fclose(f);
   static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-  if (!whole || std::memcmp(h, sig, 8) != 0 || std::memcmp(h + 12, "IHDR", 4) != 0) return;
+  if (!whole || std::memcmp(h, sig, 8) != 0) fail(path, "not a PNG file (no PNG signature)");
+  if (std::memcmp(h + 12, "IHDR", 4) != 0) fail(path, "corrupt PNG: no IHDR header chunk");
   auto be32 = [&](int at) {
     return (std::uint64_t{h[at]} << 24) | (std::uint64_t{h[at + 1]} << 16) | (std::uint64_t{h[at + 2]} << 8) | h[at + 3];
   };

@@ -33,7 +33,28 @@ TEST(Images, WritesAndReadsBack) {
   const auto back = io::read_color_png(dir + "/c.png");
   EXPECT_EQ(back.rgb, c.rgb);
   io::write_gray_image(dir + "/g.pgm", 2, 2, {0, 100, 200, 255});
-  EXPECT_EQ(io::read_color_png(dir + "/g.pgm").width, 2);
+  std::ifstream pgm(dir + "/g.pgm", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(pgm)), {});
+  EXPECT_EQ(bytes.substr(0, 2), "P5");
+  EXPECT_EQ(bytes.substr(bytes.size() - 4), std::string("\x00\x64\xc8\xff", 4));
+}
+
+// cv::imread sniffs the format from the content: a frame that is not a PNG
+// must be refused by name, never handed to another format's reader (the fuzz
+// finding below reached GDCM's DICOM reader, which aborts the process).
+TEST(Images, AFileThatIsNotAPngIsRefusedBeforeOpenCvSniffsIt) {
+  const auto dir = test::temp_dir("images");
+  io::write_gray_image(dir + "/g.pgm", 2, 2, {0, 100, 200, 255});
+  EXPECT_NE(error_of(dir + "/g.pgm").find("g.pgm: not a PNG file"), std::string::npos) << error_of(dir + "/g.pgm");
+  // tools/fuzz/findings/png-abort-c2c3641: PNG's signature cut after 6 bytes.
+  std::string damaged("\x89PNG\r\n\x71\xb3\x65", 9);
+  damaged.append(200, static_cast<char>(0xec));
+  test::write_file(dir + "/damaged.png", damaged);
+  EXPECT_NE(error_of(dir + "/damaged.png").find("damaged.png: not a PNG file"), std::string::npos);
+  std::string no_ihdr("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDX", 16);
+  no_ihdr.append(64, '\0');
+  test::write_file(dir + "/no_ihdr.png", no_ihdr);
+  EXPECT_NE(error_of(dir + "/no_ihdr.png").find("no_ihdr.png: corrupt PNG: no IHDR"), std::string::npos);
 }
 
 TEST(Images, ADirectoryOrAnImpossibleHeaderIsAnError) {

@@ -201,9 +201,23 @@ MapYaml parse_map_yaml(const std::string& path) {
   return y;
 }
 
+// cv::imread picks its decoder by sniffing the content, and some of the
+// decoders OpenCV links (GDCM's DICOM reader) abort the process on a damaged
+// file: only the formats map_server maps come in are handed to it.
+void check_map_picture_format(const std::string& image_path) {
+  std::ifstream in(image_path, std::ios::binary);
+  char m[8] = {};
+  in.read(m, sizeof m);
+  const auto starts = [&](const char* magic, std::size_t n) { return in.gcount() >= static_cast<std::streamsize>(n) && std::memcmp(m, magic, n) == 0; };
+  const bool pnm = starts("P", 1) && m[1] >= '1' && m[1] <= '6';
+  if (!(pnm || starts("\x89PNG\r\n\x1a\n", 8) || starts("BM", 2) || starts("\xff\xd8\xff", 3)))
+    fail(image_path, "map image is not a PGM/PPM, PNG, BMP or JPEG file");
+}
+
 cv::Mat read_map_picture(const std::string& path, const std::string& image) {
   const fs::path image_path = fs::path(image).is_absolute() ? fs::path(image) : fs::path(path).parent_path() / image;
   if (!fs::exists(image_path)) fail(path, "its image '" + image_path.string() + "' is missing");
+  check_map_picture_format(image_path.string());
   cv::Mat m;
   try {
     m = cv::imread(image_path.string(), cv::IMREAD_GRAYSCALE);

@@ -97,6 +97,16 @@ TEST(OccupancyGrid, ReadsAMapServerMap) {
   EXPECT_NE(error_of(dir + "/rot.yaml").find("rotated maps"), std::string::npos);
   test::write_file(dir + "/noimg.yaml", "image: gone.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
   EXPECT_NE(error_of(dir + "/noimg.yaml").find("gone.pgm' is missing"), std::string::npos);
+  // An image in a format OpenCV would sniff for another reader (here a DICOM
+  // preamble) is refused by name before cv::imread sees it.
+  std::string dicom(128, '\0');
+  dicom += "DICM";
+  dicom.append(64, '\x01');
+  test::write_file(dir + "/scan.dcm", dicom);
+  test::write_file(dir + "/dicom.yaml", "image: scan.dcm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  EXPECT_NE(error_of(dir + "/dicom.yaml").find("scan.dcm: map image is not a PGM/PPM, PNG, BMP or JPEG file"),
+            std::string::npos)
+      << error_of(dir + "/dicom.yaml");
 }
 
 TEST(OccupancyGrid, BadFilesNameTheFileAndTheProblem) {

@@ -208,14 +208,15 @@ struct Progress {
 };
 
 // Reads every object of the rawlog into `reader`, under an address-space
-// cap; `progress` (optional) follows the object index. Throws InputError.
-void read_objects(const std::string& path, std::uint64_t content_bytes, Reader& reader, Progress* progress) {
+// cap of `budget` bytes; `progress` (optional) follows the object index.
+// Throws InputError.
+void read_objects(const std::string& path, std::size_t budget, Reader& reader, Progress* progress) {
   mrpt::io::CFileGZInputStream in;
   if (!in.open(path)) fail(path, "cannot open the rawlog");
   auto archive = mrpt::serialization::archiveFrom(in);
   // MRPT's deserialisers resize containers to counts read from the file, so
   // one corrupt byte can ask for gigabytes: cap what decoding may allocate.
-  const AddressSpaceCap cap(decoding_budget(content_bytes));
+  const AddressSpaceCap cap(budget);
   const std::string too_much =
       ": it declares more data than " +
       (cap.budget() ? "the " + std::to_string(cap.budget() >> 20) + " MiB allowed for decoding" : std::string("memory holds"));
@@ -247,10 +248,11 @@ void read_objects(const std::string& path, std::uint64_t content_bytes, Reader& 
 // fails, some of them (aligned float vectors) dereference the null pointer
 // instead of throwing. A crash in the child, or its error, becomes an
 // InputError naming the object; only a file that decoded cleanly is decoded
-// again, in this process. Without fork(), the check is skipped.
-void trial_decode(const std::string& path, std::uint64_t content_bytes, const RawlogOptions& options) {
+// again, in this process. Returns false when the check could not run (no
+// fork()).
+bool trial_decode(const std::string& path, std::size_t budget, const RawlogOptions& options) {
   void* shared = ::mmap(nullptr, sizeof(Progress), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) return;
+  if (shared == MAP_FAILED) return false;
   auto* progress = new (shared) Progress();
   std::fflush(nullptr);
   const pid_t pid = ::fork();
@@ -260,7 +262,7 @@ void trial_decode(const std::string& path, std::uint64_t content_bytes, const Ra
     int code = 0;
     try {
       Reader reader(path, options);
-      read_objects(path, content_bytes, reader, progress);
+      read_objects(path, budget, reader, progress);
     } catch (const std::exception& e) {
       std::strncpy(progress->error, e.what(), sizeof progress->error - 1);
       code = 1;
@@ -271,12 +273,13 @@ void trial_decode(const std::string& path, std::uint64_t content_bytes, const Ra
   const bool waited = pid > 0 && ::waitpid(pid, &status, 0) == pid;
   const Progress result = *progress;
   ::munmap(shared, sizeof(Progress));
-  if (!waited) return;
+  if (!waited) return false;
   if (WIFSIGNALED(status))
     fail(path, "corrupt rawlog at object #" + std::to_string(result.object) + ": decoding it crashed MRPT (" +
                    ::strsignal(WTERMSIG(status)) + ")");
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
     throw InputError(result.error[0] ? result.error : path + ": the rawlog could not be decoded");
+  return true;
 }
 
 }  // namespace
@@ -287,9 +290,14 @@ SensorLog load_rawlog(const std::string& path, const RawlogOptions& options) {
   if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a rawlog");
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "is not a regular file, not a rawlog");
   const std::uint64_t content_bytes = check_gzip_complete(path);
-  trial_decode(path, content_bytes, options);
+  const std::size_t budget = decoding_budget(content_bytes);
+  // Once the child has decoded the file within `budget`, this process gets
+  // twice that: its heap is laid out differently, and an allocation the
+  // child just managed must not fail here, where MRPT would dereference the
+  // null pointer (fuzz_rawlog saw that once, at the edge of the cap).
+  const bool proved = trial_decode(path, budget, options);
   Reader reader(path, options);
-  read_objects(path, content_bytes, reader, nullptr);
+  read_objects(path, proved ? 2 * budget : budget, reader, nullptr);
   return reader.finish();
 }
 
