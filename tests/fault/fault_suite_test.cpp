@@ -22,6 +22,7 @@
 #include <fstream>
 #include <limits>
 #include <regex>
+#include <sstream>
 
 #include "child_process.hpp"
 #include "fault_inputs.hpp"
@@ -60,6 +61,16 @@ std::size_t tum_rows(const std::string& path) { return slam::io::read_tum(path).
 
 std::string text_of(const std::string& path) { return slam::fault::read_bytes(path); }
 
+// A binary PGM ("P5 W H MAXVAL" and one byte per pixel) with all its pixels.
+bool whole_binary_pgm(const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string magic;
+  long w = 0, h = 0, maxval = 0;
+  if (!(in >> magic >> w >> h >> maxval) || magic != "P5" || w <= 0 || h <= 0 || maxval != 255) return false;
+  const auto header = static_cast<std::size_t>(in.tellg()) + 1;  // one white-space byte ends the header
+  return bytes.size() == header + static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+}
+
 // A gzip file is complete when zlib reads it to its end without an error.
 bool gzip_complete(const std::string& path) {
   gzFile g = gzopen(path.c_str(), "rb");
@@ -90,8 +101,10 @@ void expect_outputs_complete(const std::string& dir) {
     if (ext == ".tum") {
       EXPECT_NO_THROW(slam::io::read_tum(p)) << p;
       EXPECT_EQ(text_of(p).back(), '\n') << "cut short: " << p;
-    } else if (ext == ".png" || ext == ".pgm") {
+    } else if (ext == ".png") {
       EXPECT_NO_THROW(slam::io::read_color_png(p)) << "unreadable image: " << p;
+    } else if (ext == ".pgm") {
+      EXPECT_TRUE(whole_binary_pgm(text_of(p))) << "cut short: " << p;
     } else if (ext == ".yaml") {
       const auto t = text_of(p);
       EXPECT_TRUE(has(t, "resolution:") && t.back() == '\n') << "cut short: " << p;
