@@ -165,6 +165,27 @@ TEST_F(LocalizeApp, TrackingFromAGivenPoseAndSnapshots) {
   EXPECT_TRUE(fs::exists(r.dir + "/snapshots/snapshot_400.png"));
 }
 
+TEST_F(LocalizeApp, SmoothingWithABackwardFilterIsNoWorseThanTheForwardOne) {
+  const std::string truth = hall_b + "/ground_truth/trajectory.tum";
+  const AppRun fwd = localize(hall_map, hall_b, "smooth_off", "--set input.max_seconds=40 --quiet");
+  const AppRun both = localize(hall_map, hall_b, "smooth_on", "--set input.max_seconds=40 --set localize.smooth=true --quiet");
+  ASSERT_EQ(fwd.rc, 0) << fwd.output;
+  ASSERT_EQ(both.rc, 0) << both.output;
+  EXPECT_EQ(number(fwd.summary, "smoothed_scans"), 0);
+  // The backward tracker converges within a few updates of the end and
+  // agrees with the forward filter on nearly every scan after convergence.
+  const double scans = number(both.summary, "scans");
+  EXPECT_GT(number(both.summary, "smoothed_scans"), 0.7 * scans) << both.summary.substr(0, 800);
+  const double stamp = converged_at(fwd);
+  const auto e_fwd = errors(fwd.dir + "/trajectory.tum", truth, stamp);
+  const auto e_both = errors(both.dir + "/trajectory.tum", truth, stamp);
+  ASSERT_GT(e_both.size(), 500u);
+  EXPECT_LE(mean(e_both), mean(e_fwd) + 1e-3) << mean(e_both) << " vs " << mean(e_fwd);
+  EXPECT_LT(*std::max_element(e_both.begin(), e_both.end()), 0.15);
+  // The forward estimate as known online is left as it was.
+  EXPECT_EQ(read_all(fwd.dir + "/trajectory_online.tum"), read_all(both.dir + "/trajectory_online.tum"));
+}
+
 TEST_F(LocalizeApp, KidnappedRobotIsFoundAgain) {
   // Recovery is off in config/localize.ini (real logs); a robot that may be carried away turns it on.
   const AppRun r = localize(hall_map, hall_kidnap, "kidnap", "--set input.max_seconds=60 --set localize.recovery=true --quiet");

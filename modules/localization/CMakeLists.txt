@@ -7,6 +7,7 @@ add_library(slam_localization
   src/clusters.cpp
   src/localizer.cpp
   src/field_map.cpp
+  src/smoothing.cpp
 )
 add_library(slam::localization ALIAS slam_localization)
 target_include_directories(slam_localization PUBLIC include)
@@ -14,5 +15,5 @@ target_link_libraries(slam_localization PUBLIC slam::io slam::odometry slam::sca
 slam_warnings(slam_localization)
 
 slam_test(localization_test
-  SOURCES src/kld_test.cpp src/clusters_test.cpp src/localizer_test.cpp src/field_map_test.cpp
+  SOURCES src/kld_test.cpp src/clusters_test.cpp src/localizer_test.cpp src/field_map_test.cpp src/smoothing_test.cpp
   LIBS slam::localization)

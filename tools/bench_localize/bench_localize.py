@@ -116,9 +116,16 @@ def stats(errs):
             "mean_deg": sum(x[2] for x in errs) / len(errs)}
 
 
+LOCALIZE_SETS = []  # --localize-set: extra --set for every localization run
+
+
+def localize_sets():
+    return [x for kv in LOCALIZE_SETS for x in ("--set", kv)]
+
+
 def localize(app, name, map_path, data, out, extra):
     cmd = [app, "--ini", os.path.join(ROOT, "config/localize.ini"), "--set", "localize.map=" + map_path,
-           "--set", "input.path=" + data, "--out", out, "--quiet"] + SIM_MOUNT + extra
+           "--set", "input.path=" + data, "--out", out, "--quiet"] + SIM_MOUNT + extra + localize_sets()
     wall = sh(cmd, out + ".log")
     summary = json.load(open(os.path.join(out, "summary.json")))
     return cmd, wall, summary
@@ -194,6 +201,14 @@ def mrpt_run(a, d, name, map_dir, log, ref):
             "after_convergence": after(list(enumerate(errs)), conv if conv is not None else 1e18)}
 
 
+def relations(a, traj, rel, out):
+    """slam_eval against Kuemmerle's relations: mean squared translation / rotation error (m^2, deg^2)."""
+    sh([os.path.join(a.build, "tools/slam_eval/slam_eval"), "--estimate", traj, "--relations", rel, "--json", out],
+       out + ".log")
+    j = json.load(open(out))
+    return j.get("relations", j)
+
+
 REAL = {"aces": "aces.from-bag.clf.gz", "intel": "intel.from-bag.clf.gz", "fr079": "fr079.from-bag.clf.gz"}
 
 
@@ -211,7 +226,7 @@ def real_logs(a, d, app, results):
             "--json", d(name + "_drift.json")], dlog + ".log")
         loc = d("loc_" + name)
         cmd = [app, "--ini", os.path.join(ROOT, "config/localize.ini"), "--set", "localize.map=" + out + "/map.gridmap",
-               "--set", "input.path=" + dlog, "--out", loc, "--quiet"] + mount
+               "--set", "input.path=" + dlog, "--out", loc, "--quiet"] + mount + localize_sets()
         lwall, lcpu = timed(cmd, loc + ".log")
         s = json.load(open(os.path.join(loc, "summary.json")))
         ls = s["localization"]
@@ -225,6 +240,10 @@ def real_logs(a, d, app, results):
             if abs(stamps[j] - t) < 1e-3:
                 errs.append((t, math.hypot(x - ref[j][1], y - ref[j][2])))
         t_conv = est[0][0] + ls["convergence"]["time_s"] if ls["converged"] else 1e18
+        with open(d(name + "_errors.tsv"), "w") as f:  # the per-time error, for a plot
+            f.write("# time since the first scan (s)\tposition error to the mapping run (m)\tconverged\n")
+            for t, e in errs:
+                f.write(f"{t - est[0][0]:.3f}\t{e:.4f}\t{int(t >= t_conv)}\n")
         r = {"log": log, "mapping_command": "slam_app --ini config/carmen.ini --set input.path=" + log,
              "mapping_wall_s": wall, "drift": json.load(open(d(name + "_drift.json"))), "command": " ".join(cmd),
              "wall_s": lwall, "cpu_s": lcpu, "localize_s": ls["seconds"], "data_s": ls["data_s"],
@@ -232,6 +251,10 @@ def real_logs(a, d, app, results):
              "converged": ls["converged"], "convergence": ls["convergence"], "lost": len(ls["lost"]),
              "compared_poses": len(errs), "after_convergence": after(errs, t_conv),
              "warnings": s.get("warnings", [])}
+        rel = os.path.join(a.data, name + ".relations")
+        if os.path.exists(rel):  # Kuemmerle's relations: the local accuracy of each trajectory, the mapping run's too
+            r["relations"] = {k: relations(a, path, rel, d(f"{name}_{k}_relations.json"))
+                              for k, path in (("mapping", out + "/trajectory.tum"), ("localization", loc + "/trajectory.tum"))}
         if a.mrpt:
             r["mrpt"] = mrpt_run(a, d, name, out, dlog, ref)
             r["mrpt_cpu_over_ours"] = r["mrpt"]["cpu_s"] / lcpu if lcpu and r["mrpt"]["cpu_s"] else None
@@ -248,9 +271,12 @@ def main():
     ap.add_argument("--logs", default="aces,intel")
     ap.add_argument("--mrpt", action="store_true", help="MRPT's pf-localization side by side (mrpt-apps)")
     ap.add_argument("--no-sim", dest="sim", action="store_false", help="skip the simulated worlds")
+    ap.add_argument("--localize-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="an extra --set for every localization run (e.g. localize.smooth=true)")
     ap.add_argument("--docs", help="also write the results here for the README (e.g. docs/bench/localize.json)")
     a = ap.parse_args()
     meta = bench_meta.start(sys.argv)
+    LOCALIZE_SETS.extend(a.localize_set)
     if a.mrpt and not shutil.which("pf-localization"):
         sys.exit("bench_localize: pf-localization not found: bash tools/setup.sh --with-baseline")
     sim = os.path.join(a.build, "tools/slam_sim/slam_sim")
@@ -399,6 +425,11 @@ def finish(a, meta, results):
               f"{f(r['convergence'].get('time_s'), 1)} s / {f(r['convergence'].get('distance_m'), 2)} m; lost {r['lost']}; "
               f"vs the mapping run after convergence: mean {f(ac.get('mean_m'))} m, median {f(ac.get('median_m'))} m, "
               f"p95 {f(ac.get('p95_m'))} m, within 5 cm {f(ac.get('within_5cm'), 2)} |")
+        if "relations" in r:
+            rl = r["relations"]
+            print(f"| {k[5:]} Kuemmerle relations | translation mean {rl['mapping']['translation_m']['mean']:.4f} m "
+                  f"(mapping run) / {rl['localization']['translation_m']['mean']:.4f} m (localization) | "
+                  f"rotation {rl['mapping']['rotation_deg']['mean']:.3f} / {rl['localization']['rotation_deg']['mean']:.3f} deg |")
         if "mrpt" in r:
             m = r["mrpt"]
             mc = m["after_convergence"] or {}

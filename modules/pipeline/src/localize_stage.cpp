@@ -14,6 +14,7 @@
 #include "slam/io/occupancy_grid.hpp"
 #include "slam/io/tum.hpp"
 #include "slam/localization/localizer.hpp"
+#include "slam/localization/smoothing.hpp"
 
 namespace slam::pipeline {
 namespace {
@@ -43,6 +44,7 @@ struct Start {
 struct Pass {
   std::vector<std::size_t> scans;   // visited, in order
   std::vector<CPose2D> pose;        // the estimate after each visited scan
+  std::vector<double> xy_std, theta_std;  // its main cluster's spread
   std::vector<char> converged;      // the filter's state after it
   std::vector<std::size_t> update_scan;  // the scan of each update
   std::vector<localization::UpdateRecord> history;
@@ -72,6 +74,8 @@ Pass run_pass(const FieldMap& map, const localization::LocalizerOptions& o, cons
     }
     pass.scans.push_back(i);
     pass.pose.push_back(loc.estimate().pose);
+    pass.xy_std.push_back(loc.estimate().xy_std);
+    pass.theta_std.push_back(loc.estimate().theta_std);
     pass.converged.push_back(loc.converged());
     if (after && !after(loc, i)) break;
   }
@@ -279,6 +283,7 @@ struct Backfilled {
   std::vector<CPose2D> pose;
   std::vector<char> vouched;  // converged forward, or tracked back from where it converged
   std::size_t backfilled = 0;
+  std::size_t smoothed = 0;  // scans the backward filter smoothed (smooth)
 };
 
 Backfilled backfill_unconverged(const FieldMap& map, const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
@@ -301,6 +306,36 @@ Backfilled backfill_unconverged(const FieldMap& map, const LocalizeStageOptions&
     }
   }
   return out;
+}
+
+// Two-filter smoothing: a tracker runs the log backwards from the last
+// converged scan; each scan both filters hold converged, at one place, gets
+// their weighted mean. Returns the scans smoothed.
+std::size_t smooth_backwards(const FieldMap& map, const LocalizeStageOptions& o, const odometry::MotionNoise& noise,
+                             const io::SensorLog& log, const std::vector<odometry::TimedPose>& odo, const Pass& fwd,
+                             Backfilled& traj) {
+  std::size_t last = fwd.scans.size();
+  while (last > 0 && !fwd.converged[last - 1]) --last;
+  if (!o.smooth || last == 0) return 0;
+  const std::size_t b = last - 1;  // forward: visit order = scan order
+  std::vector<std::size_t> order;
+  for (std::size_t i = b + 1; i-- > 0;) order.push_back(i);
+  localization::LocalizerOptions lo = o.filter;
+  lo.seed = static_cast<unsigned long long>(o.seed) + 0x5DEECE66DULL;
+  lo.recovery.enabled = false;  // a tracker: it does not search the map
+  const Pass back = run_pass(map, lo, noise, log, odo, order, {false, fwd.pose[b], 0.05, 0.02}, nullptr);
+  const auto& c = lo.convergence;
+  std::size_t smoothed = 0;
+  for (std::size_t k = 0; k < back.scans.size(); ++k) {
+    const std::size_t i = back.scans[k];
+    if (!back.converged[k] || !fwd.converged[i]) continue;
+    const localization::SpreadPose f{traj.pose[i], fwd.xy_std[i], fwd.theta_std[i]};
+    const localization::SpreadPose s = localization::fuse(f, {back.pose[k], back.xy_std[k], back.theta_std[k]},
+                                                          c.cluster_xy, c.cluster_theta);
+    smoothed += s.pose.x() != f.pose.x() || s.pose.y() != f.pose.y() || s.pose.phi() != f.pose.phi();
+    traj.pose[i] = s.pose;
+  }
+  return smoothed;
 }
 
 // Augmented MCL's searches: stretches of updates that injected random particles.
@@ -496,6 +531,7 @@ Json summary_json(const LocalizeStageOptions& o, const FieldMap& map, const Star
   j["final"] = final_json(last);
   j["best_fit"] = s.best_fit;
   j["backfilled_scans"] = traj.backfilled;
+  j["smoothed_scans"] = traj.smoothed;
   j["unvouched_scans"] = std::count(traj.vouched.begin(), traj.vouched.end(), 0);
   j["per_update"] = per_update_json(fwd.history, t0);
   j["final_particles"] = fwd.final_particles;
@@ -530,7 +566,8 @@ LocalizeStageResult run_localize_stage(const LocalizeStageOptions& o, const odom
   timing.forward_s = std::chrono::duration<double>(Clock::now() - t_start).count() - timing.map_s;
   const std::size_t m = fwd.scans.size();
 
-  const Backfilled traj = backfill_unconverged(*map, o, noise, log, odo, fwd);
+  Backfilled traj = backfill_unconverged(*map, o, noise, log, odo, fwd);
+  traj.smoothed = smooth_backwards(*map, o, noise, log, odo, fwd, traj);
   result.trajectory.reserve(m);
   for (std::size_t i = 0; i < m; ++i) result.trajectory.push_back({odo[i].t, traj.pose[i]});
 
