@@ -230,14 +230,28 @@ def localize_table(doc):
                    f"converged after {f(c.get('time_s'), 1)} s / {f(c.get('distance_m'), 2)} m, lost {v['lost']} times; "
                    f"after convergence vs the mapping run: mean {f(ac.get('mean_m'))} m, median {f(ac.get('median_m'))} m, "
                    f"p95 {f(ac.get('p95_m'))} m, {f(100 * ac['within_5cm'] if ac else None, 0)} % within 5 cm |")
+        if "relations" in v:
+            rl = v["relations"]
+            out.append(f"| {k[5:]}: Kuemmerle's relations (local accuracy), mapping run / localization | – | – | "
+                       f"translation mean {rl['mapping']['translation_m']['mean']:.4f} / "
+                       f"{rl['localization']['translation_m']['mean']:.4f} m, rotation "
+                       f"{rl['mapping']['rotation_deg']['mean']:.3f} / {rl['localization']['rotation_deg']['mean']:.3f} deg |")
         if "mrpt" in v:
             m = v["mrpt"]
             mc = m["after_convergence"] or {}
-            out.append(f"| {k[5:]}: MRPT pf-localization, same map and log | {m['wall_s']:.1f} ({f(m['cpu_s'], 1)}) | "
+            mode = m.get("mode", "global")
+            start = "from the mapping run's first pose" if mode == "tracking" else "no start pose"
+            out.append(f"| {k[5:]}: MRPT pf-localization, same map and log, {start} | {m['wall_s']:.1f} ({f(m['cpu_s'], 1)}) | "
                        f"{m['data_s'] / m['wall_s']:.0f} ({f(m['data_s'] / m['cpu_s'] if m['cpu_s'] else None, 0)}) | "
-                       f"converged {m['converged']} (step {m['convergence_step']}); mean particle error after: "
-                       f"{f(mc.get('mean_m'))} m, median {f(mc.get('median_m'))} m; its CPU / ours: "
-                       f"{f(v.get('mrpt_cpu_over_ours'), 1)} |")
+                       f"converged {m['converged']} (step {m['convergence_step']}); mean particle distance to the mapping run after: "
+                       f"{f(mc.get('mean_m'))} m, median {f(mc.get('median_m'))} m |")
+            if "ours_tracking" in m:
+                o = m["ours_tracking"]
+                oc = o["vs_mapping_run"] or {}
+                out.append(f"| {k[5:]}: ours from the same pose | {o['wall_s']:.1f} ({f(o['cpu_s'], 1)}) | "
+                           f"{m['data_s'] / o['wall_s']:.0f} ({f(m['data_s'] / o['cpu_s'] if o['cpu_s'] else None, 0)}) | "
+                           f"mean {f(oc.get('mean_m'))} m, median {f(oc.get('median_m'))} m vs the mapping run; "
+                           f"MRPT's CPU / ours: {f(m.get('cpu_over_ours_tracking'), 1)} |")
     names = {"global": "hallway world, another path, no start pose", "tracking": "hallway world, from the true start",
              "kidnap": "hallway world, robot carried 14.5 m (localize.recovery=true)",
              "symmetric": "symmetric world (alike after a half turn)"}

@@ -167,9 +167,14 @@ def map_bounds(out):
     return ox, ox + w * res, oy, oy + h * res
 
 
-def mrpt_run(a, d, name, map_dir, log, ref):
-    """MRPT's pf-localization on the same map and drifted log: its per-step mean particle error to
-    the mapping run's trajectory (GT_error.txt); converged at the first step from which it stays
+def mrpt_run(a, d, name, map_dir, log, ref, app, mount):
+    """MRPT's pf-localization on the same map and drifted log. Tracking (--mrpt-mode tracking, the
+    default): its particles start uniform within 0.3 m and 6 deg of the mapping run's first pose
+    (pf-localization has no Gaussian start), 2000 of them as our tracking_particles, and ours runs
+    the same log from the same pose (localize.initial) for the speed ratio. Global: its
+    localization_demo.ini's 40000 particles over the map's bounds. Either way the rest is MRPT's
+    demo ini. Its accuracy is its per-step mean particle distance to the mapping run's trajectory
+    (GT_error.txt: the cloud's spread included); converged at the first step from which it stays
     under 0.5 m for 20 steps."""
     rawlog = d(name + "_drift.rawlog")
     sh([os.path.join(a.build, "tools/log2rawlog/log2rawlog"), "--in", log, "--out", rawlog], rawlog + ".log")
@@ -177,12 +182,19 @@ def mrpt_run(a, d, name, map_dir, log, ref):
     with open(gt, "w") as f:
         for t, x, y, th in ref:
             f.write(f"{t:.6f} {x:.4f} {y:.4f} {th:.5f}\n")
-    g = map_bounds(map_dir)
+    tracking = a.mrpt_mode == "tracking"
+    _, x0, y0, th0 = ref[0]
+    if tracking:
+        particles = 2000
+        box = (x0 - 0.3, x0 + 0.3, y0 - 0.3, y0 + 0.3)
+        extra = f"init_PDF_min_yaw_deg={math.degrees(th0) - 6:.3f}\ninit_PDF_max_yaw_deg={math.degrees(th0) + 6:.3f}\n"
+    else:
+        particles, box, extra = 40000, map_bounds(map_dir), ""
     demo = "/usr/share/mrpt/config_files/pf-localization/localization_demo.ini"
-    ini, out = d(name + "_mrpt.ini"), d(name + "_mrpt")
+    ini, out = d(f"{name}_mrpt_{a.mrpt_mode}.ini"), d(f"{name}_mrpt_{a.mrpt_mode}")
     keys = {"map_file": map_dir + "/map.gridmap", "rawlog_file": rawlog, "logOutput_dir": out,
-            "3DSceneFrequency": "-1", "SHOW_PROGRESS_3D_REAL_TIME": "false", "init_PDF_min_x": g[0],
-            "init_PDF_max_x": g[1], "init_PDF_min_y": g[2], "init_PDF_max_y": g[3]}
+            "3DSceneFrequency": "-1", "SHOW_PROGRESS_3D_REAL_TIME": "false", "particles_count": particles,
+            "init_PDF_min_x": box[0], "init_PDF_max_x": box[1], "init_PDF_min_y": box[2], "init_PDF_max_y": box[3]}
     with open(ini, "w") as f:
         for line in open(demo):
             k = line.split("=", 1)[0].strip()
@@ -190,15 +202,38 @@ def mrpt_run(a, d, name, map_dir, log, ref):
                 line = f"{k}={keys[k]}\n"
             f.write(line)
             if line.strip() == "[LocalizationExperiment]":
-                f.write(f"ground_truth_path_file={gt}\nSAVE_STATS_ONLY=true\n")
+                f.write(f"ground_truth_path_file={gt}\nSAVE_STATS_ONLY=true\n" + extra)
     wall, cpu = timed(["pf-localization", ini], out + ".log")
-    errs = [float(v) for v in open(out + "_000_0040000/GT_error.txt").read().split()]
+    errs = [float(v) for v in open(f"{out}_000_{particles:07d}/GT_error.txt").read().split()]
     conv = next((i for i in range(len(errs)) if all(x < 0.5 for x in errs[i:i + 20])), None)
-    return {"command": "pf-localization " + ini + " (MRPT's localization_demo.ini: 40000 particles, KLD, "
-                       "likelihood field; map, rawlog, bounds and ground truth set)",
-            "wall_s": wall, "cpu_s": cpu, "steps": len(errs), "converged": conv is not None,
-            "convergence_step": conv, "data_s": ref[-1][0] - ref[0][0],
-            "after_convergence": after(list(enumerate(errs)), conv if conv is not None else 1e18)}
+    r = {"mode": a.mrpt_mode,
+         "command": "pf-localization " + ini + f" (MRPT's localization_demo.ini: {particles} particles, KLD, "
+                    "likelihood field; map, rawlog, start box and ground truth set)",
+         "wall_s": wall, "cpu_s": cpu, "steps": len(errs), "converged": conv is not None,
+         "convergence_step": conv, "data_s": ref[-1][0] - ref[0][0],
+         "after_convergence": after(list(enumerate(errs)), conv if conv is not None else 1e18)}
+    if tracking:  # ours from the same start pose, for the speed ratio and the accuracy on the same terms
+        loc = d(f"loc_{name}_tracking")
+        cmd = [app, "--ini", os.path.join(ROOT, "config/localize.ini"), "--set", "localize.map=" + map_dir + "/map.gridmap",
+               "--set", "input.path=" + log, "--set", f"localize.initial={x0:.4f},{y0:.4f},{th0:.5f}", "--out", loc,
+               "--quiet"] + mount + localize_sets()
+        lwall, lcpu = timed(cmd, loc + ".log")
+        r["ours_tracking"] = {"command": " ".join(cmd), "wall_s": lwall, "cpu_s": lcpu,
+                              "vs_mapping_run": after(errors_by_stamp(ref, read_tum(loc + "/trajectory.tum")), -1e18)}
+        r["cpu_over_ours_tracking"] = cpu / lcpu if cpu and lcpu else None
+    return r
+
+
+def errors_by_stamp(ref, est):
+    """(stamp, position error) of each estimated pose with a mapping-run pose at its stamp (within 1 ms)."""
+    stamps = [r[0] for r in ref]
+    errs = []
+    for t, x, y, _ in est:  # by stamp (carmen_drift repairs Intel's backward stamps: those are not compared)
+        i = bisect.bisect_left(stamps, t)
+        j = min((k for k in (i - 1, i) if 0 <= k < len(stamps)), key=lambda k: abs(stamps[k] - t))
+        if abs(stamps[j] - t) < 1e-3:
+            errs.append((t, math.hypot(x - ref[j][1], y - ref[j][2])))
+    return errs
 
 
 def relations(a, traj, rel, out):
@@ -231,14 +266,8 @@ def real_logs(a, d, app, results):
         s = json.load(open(os.path.join(loc, "summary.json")))
         ls = s["localization"]
         ref = read_tum(out + "/trajectory.tum")
-        stamps = [r[0] for r in ref]
         est = read_tum(loc + "/trajectory.tum")
-        errs = []
-        for t, x, y, _ in est:  # by stamp (carmen_drift repairs Intel's backward stamps: those are not compared)
-            i = bisect.bisect_left(stamps, t)
-            j = min((k for k in (i - 1, i) if 0 <= k < len(stamps)), key=lambda k: abs(stamps[k] - t))
-            if abs(stamps[j] - t) < 1e-3:
-                errs.append((t, math.hypot(x - ref[j][1], y - ref[j][2])))
+        errs = errors_by_stamp(ref, est)
         t_conv = est[0][0] + ls["convergence"]["time_s"] if ls["converged"] else 1e18
         with open(d(name + "_errors.tsv"), "w") as f:  # the per-time error, for a plot
             f.write("# time since the first scan (s)\tposition error to the mapping run (m)\tconverged\n")
@@ -256,7 +285,7 @@ def real_logs(a, d, app, results):
             r["relations"] = {k: relations(a, path, rel, d(f"{name}_{k}_relations.json"))
                               for k, path in (("mapping", out + "/trajectory.tum"), ("localization", loc + "/trajectory.tum"))}
         if a.mrpt:
-            r["mrpt"] = mrpt_run(a, d, name, out, dlog, ref)
+            r["mrpt"] = mrpt_run(a, d, name, out, dlog, ref, app, mount)
             r["mrpt_cpu_over_ours"] = r["mrpt"]["cpu_s"] / lcpu if lcpu and r["mrpt"]["cpu_s"] else None
         results["real_" + name] = r
 
@@ -270,6 +299,8 @@ def main():
     ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data", "kuemmerle2009-slam-benchmark"))
     ap.add_argument("--logs", default="aces,intel")
     ap.add_argument("--mrpt", action="store_true", help="MRPT's pf-localization side by side (mrpt-apps)")
+    ap.add_argument("--mrpt-mode", choices=("tracking", "global"), default="tracking",
+                    help="MRPT from the mapping run's first pose (and ours too, for the ratio), or global with its demo's 40000 particles")
     ap.add_argument("--no-sim", dest="sim", action="store_false", help="skip the simulated worlds")
     ap.add_argument("--localize-set", action="append", default=[], metavar="KEY=VALUE",
                     help="an extra --set for every localization run (e.g. localize.smooth=true)")
@@ -433,10 +464,16 @@ def finish(a, meta, results):
         if "mrpt" in r:
             m = r["mrpt"]
             mc = m["after_convergence"] or {}
-            print(f"| {k[5:]} MRPT pf-localization | {m['wall_s']:.1f} s wall, {f(m['cpu_s'], 1)} s CPU | "
-                  f"{m['data_s'] / m['wall_s']:.0f}x wall; ours {f(r['mrpt_cpu_over_ours'], 1)}x less CPU | converged "
-                  f"{m['converged']} at step {m['convergence_step']}; mean particle error after: {f(mc.get('mean_m'))} m, "
+            print(f"| {k[5:]} MRPT pf-localization ({m.get('mode', 'global')}) | {m['wall_s']:.1f} s wall, {f(m['cpu_s'], 1)} s CPU | "
+                  f"{m['data_s'] / m['wall_s']:.0f}x wall; ours (global) {f(r['mrpt_cpu_over_ours'], 1)}x less CPU | converged "
+                  f"{m['converged']} at step {m['convergence_step']}; mean particle distance after: {f(mc.get('mean_m'))} m, "
                   f"median {f(mc.get('median_m'))} m |")
+            if "ours_tracking" in m:
+                o = m["ours_tracking"]
+                oc = o["vs_mapping_run"] or {}
+                print(f"| {k[5:]} ours, tracking from the same pose | {o['wall_s']:.1f} s wall, {f(o['cpu_s'], 1)} s CPU | "
+                      f"MRPT / ours CPU {f(m['cpu_over_ours_tracking'], 1)}x | mean {f(oc.get('mean_m'))} m, "
+                      f"median {f(oc.get('median_m'))} m vs the mapping run |")
 
 
 if __name__ == "__main__":
