@@ -167,7 +167,7 @@ TEST_F(LocalizeApp, TrackingFromAGivenPoseAndSnapshots) {
 
 TEST_F(LocalizeApp, SmoothingWithABackwardFilterIsNoWorseThanTheForwardOne) {
   const std::string truth = hall_b + "/ground_truth/trajectory.tum";
-  const AppRun fwd = localize(hall_map, hall_b, "smooth_off", "--set input.max_seconds=40 --quiet");
+  const AppRun fwd = localize(hall_map, hall_b, "smooth_off", "--set input.max_seconds=40 --set localize.smooth=false --quiet");
   const AppRun both = localize(hall_map, hall_b, "smooth_on", "--set input.max_seconds=40 --set localize.smooth=true --quiet");
   ASSERT_EQ(fwd.rc, 0) << fwd.output;
   ASSERT_EQ(both.rc, 0) << both.output;
