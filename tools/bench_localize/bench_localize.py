@@ -15,12 +15,16 @@ to the SLAM run of the same world in the same invocation.
 Real logs (--real, the Kuemmerle logs under --data): each log is mapped with
 config/carmen.ini, its odometry corrupted with tools/carmen_drift (seed 1), and the
 drifted log localized on that map with no start pose; the trajectory is compared with the
-mapping run's by stamp, after convergence. With --mrpt, MRPT's pf-localization (Debian
-mrpt-apps) runs on the same map and log (tools/log2rawlog) in the same invocation, with the
-mapping run's trajectory as its ground truth (its GT_error.txt).
+mapping run's by stamp, after convergence, and both trajectories with Kuemmerle's relations
+(slam_eval). With --mrpt, MRPT's pf-localization (Debian mrpt-apps) runs on the same map and log
+(tools/log2rawlog) in the same invocation, with the mapping run's trajectory as its ground truth
+(its GT_error.txt): by default from the mapping run's first pose, ours too (--mrpt-mode
+tracking; with no start pose its demo settings never converge on ACES), or --mrpt-mode global.
+--localize-set KEY=VALUE adds a --set to every localization run (e.g. localize.smooth=false).
 
   python3 tools/bench_localize/bench_localize.py [--build build] [--out /tmp/bench_localize]
-      [--real [--logs aces,intel] [--mrpt]] [--no-sim] [--docs docs/bench/localize.json]
+      [--real [--logs aces,intel] [--mrpt [--mrpt-mode tracking|global]]] [--no-sim]
+      [--localize-set KEY=VALUE ...] [--docs docs/bench/localize.json]
 Writes OUT/results.json (and --docs) and prints a Markdown table.
 """
 import argparse, bisect, json, math, os, shutil, subprocess, sys, time

@@ -19,7 +19,7 @@ struct LocalizeStageOptions {
   /// Two-filter smoothing: a second filter tracks the log backwards from the
   /// last converged scan, and where both are converged and agree (within
   /// cluster_xy / cluster_yaw) trajectory.tum holds their inverse-variance
-  /// weighted mean (localization::fuse). 1.2-1.6x the CPU time.
+  /// weighted mean (localization::fuse). 1.5-1.7x the CPU time.
   bool smooth = false;
   /// Look-alike places: two places whose fits differ by at most alike_fit
   /// while the second holds the ambiguous_weight, for alike_distance m of
@@ -40,7 +40,7 @@ void declare_options(Keys& k, LocalizeStageOptions& o) {
   k.add("seed", o.seed, "Random seed: the same seed gives the same result.");
   k.add("snapshot_every", o.snapshot_every, "Write snapshots/snapshot_<scan>.png (map, particles, path) every N scans; 0 = off.");
   k.add("backfill", o.backfill, "Poses before convergence (and while lost) from tracking the log backwards from where it converged.");
-  k.add("smooth", o.smooth, "Two-filter smoothing: a second filter runs backwards from the last converged scan; where both agree the trajectory is their weighted mean (1.2-1.6x the CPU time on the real logs).");
+  k.add("smooth", o.smooth, "Two-filter smoothing: a second filter runs backwards from the last converged scan; where both agree the trajectory is their weighted mean (1.5-1.7x the CPU time on the real logs).");
   k.add("alike_fit", o.alike_fit, "Two places whose scan fits differ by at most this (0..1) look alike...");
   k.add("alike_distance", o.alike_distance, "...and looking alike for this many m of travel gives the 'ambiguous' warning, even once converged.");
   declare_options(k, o.filter);
