@@ -7,7 +7,7 @@
 
 #include "slam/io/occupancy_grid.hpp"
 #include "slam/localization/models.hpp"
-#include "slam/localization/options.hpp"
+#include "slam/localization/field_options.hpp"
 #include "slam/scan_matching/likelihood_grid.hpp"
 #include "slam/scan_matching/point.hpp"
 

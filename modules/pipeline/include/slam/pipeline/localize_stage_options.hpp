@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 
+#include "slam/localization/field_options.hpp"
 #include "slam/localization/options.hpp"
 
 namespace slam::pipeline {
