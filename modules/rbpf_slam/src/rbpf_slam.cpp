@@ -20,6 +20,8 @@ void check(const RbpfOptions& o) {
   if (o.particles < 1) bad("particles must be >= 1");
   if (!(o.map.resolution > 0)) bad("map resolution must be > 0");
   if (!(o.temperature > 0)) bad("temperature must be > 0");
+  if (!(o.weight_beams >= 0)) bad("weight_beams must be >= 0");
+  if (!(o.prior_jitter >= 0)) bad("prior_jitter must be >= 0");
   if (!(o.map.max_logodds > 0) || !(o.map.min_logodds < 0)) bad("max_logodds must be > 0 and min_logodds < 0");
   if (o.map.max_logodds * GridMap::kScale > 32000 || o.map.min_logodds * GridMap::kScale < -32000)
     bad("log-odds clamps must lie within +-320");
@@ -161,6 +163,11 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
   // Scan-matched proposal and weights, one independent random stream per particle.
   evaluations_.assign(particles_.size(), 0);
   failed_.assign(particles_.size(), 0);
+  // Log-likelihood -> log-weight: / temperature, or as weight_beams independent beams.
+  const double beams = options_.weight_beams / static_cast<double>(std::max<std::size_t>(1, points.size()));
+  auto weigh = [&](double log_likelihood) {
+    return options_.weight_beams > 0 ? log_likelihood * beams : log_likelihood / options_.temperature;
+  };
   parallel::for_each(particles_.size(), [&](std::size_t i) {
     Particle& p = particles_[i];
     std::mt19937_64 rng(stream_seed(options_.seed, update_index, i));
@@ -168,34 +175,39 @@ void RbpfSlam::propose(const std::vector<Point2>& points, double sigma_xy, doubl
     const GridMap* means =
         options_.map.hit_means ? (options_.single_map ? &shared_hit_means_ : &p.hit_means) : nullptr;
     if (points.empty()) return;  // nothing to match: odometry only
+    std::normal_distribution<double> n01(0.0, 1.0);
     if (options_.improved_proposal && options_.proposal == "sampled") {
       const Proposal m = matcher_.match_sampled(map, points, p.pose, sigma_xy, sigma_th, means);
       evaluations_[i] = m.evaluations;
       if (m.matched) {
         p.pose = ProposalMatcher::sample(m, rng);
-        p.log_weight += m.log_normalizer / options_.temperature;
+        p.log_weight += weigh(m.log_normalizer);
         return;
       }
       // The match failed: the motion model proposes, the likelihood weights.
       failed_[i] = 1;
-      std::normal_distribution<double> n01(0.0, 1.0);
       p.pose = mrpt::poses::CPose2D(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
                                     p.pose.phi() + sigma_th * n01(rng));
-      p.log_weight += matcher_.log_likelihood(map, points, p.pose, means) / options_.temperature;
+      p.log_weight += weigh(matcher_.log_likelihood(map, points, p.pose, means));
     } else if (options_.improved_proposal) {
       // The proposal uses the full likelihood; only the weights are tempered.
-      const Proposal m = matcher_.match(map, points, p.pose, sigma_xy, sigma_th, 1.0, means);
+      mrpt::poses::CPose2D centre = p.pose;
+      if (options_.prior_jitter > 0) {
+        const double j = options_.prior_jitter;
+        centre = mrpt::poses::CPose2D(p.pose.x() + j * sigma_xy * n01(rng), p.pose.y() + j * sigma_xy * n01(rng),
+                                      p.pose.phi() + j * sigma_th * n01(rng));
+      }
+      const Proposal m = matcher_.match(map, points, centre, sigma_xy, sigma_th, 1.0, means);
       p.pose = ProposalMatcher::sample(m, rng);
-      p.log_weight += m.log_normalizer / options_.temperature;
+      p.log_weight += weigh(m.log_normalizer);
       evaluations_[i] = m.evaluations;
     } else {
       // Source report: noisy prediction, then the best offset of the correlation grid, weighted by its score.
-      std::normal_distribution<double> n01(0.0, 1.0);
       const mrpt::poses::CPose2D noisy(p.pose.x() + sigma_xy * n01(rng), p.pose.y() + sigma_xy * n01(rng),
                                        p.pose.phi() + sigma_th * n01(rng));
       const Proposal m = matcher_.match(map, points, noisy, 1e6, 1e6, 1.0, means);
       p.pose = m.best;
-      p.log_weight += m.best_log_likelihood / options_.temperature;
+      p.log_weight += weigh(m.best_log_likelihood);
       evaluations_[i] = m.evaluations;
     }
   });

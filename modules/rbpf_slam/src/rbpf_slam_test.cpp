@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <random>
 
 #include "slam/parallel/parallel.hpp"
@@ -220,6 +221,71 @@ TEST(RbpfSlam, SameSeedSameTrajectoryAnyThreadCount) {
   EXPECT_TRUE(any_difference);
 }
 
+// Feeds the loop path until the filter has made `updates` updates; returns the filter.
+std::unique_ptr<RbpfSlam> run_updates(const RbpfOptions& o, std::size_t updates) {
+  const auto world = test::synthetic_room();
+  const auto truth = test::loop_path();
+  auto slam = std::make_unique<RbpfSlam>(o, odometry::MotionNoise{});
+  for (std::size_t k = 0; k < truth.size() && slam->stats().updates < updates; ++k)
+    slam->process({0.1 * static_cast<double>(k), truth[k], test::synthetic_scan(world, truth[k])});
+  return slam;
+}
+
+TEST(RbpfSlam, WeightBeamsCountsAScanAsThatManyBeams) {
+  // weight_beams = K: an update's log-likelihood weighs K / n (n the end points matched), i.e. as
+  // temperature n / K. Update 2 (the first after the start) leaves all weights equal (one map, one
+  // pose); update 3's differ, so after it the two filters' weights must agree.
+  RbpfOptions a = small_options();
+  a.resample_threshold = 0;  // no resampling: the weights never feed back into the proposals
+  a.weight_beams = 7;
+  const auto two = run_updates(a, 2), three = run_updates(a, 3);
+  ASSERT_EQ(three->stats().updates, 3u);
+  const double n = static_cast<double>(three->stats().match_points - two->stats().match_points);
+  ASSERT_GT(n, 50);
+  RbpfOptions b = a;
+  b.weight_beams = 0;
+  b.temperature = n / a.weight_beams;
+  const auto by_temperature = run_updates(b, 3);
+  RbpfOptions c = b;
+  c.temperature = 10;
+  const auto by_default = run_updates(c, 3);
+  const auto wa = three->particles(), wb = by_temperature->particles(), wc = by_default->particles();
+  double spread = 0, off_default = 0;
+  for (std::size_t i = 0; i < wa.size(); ++i) {
+    EXPECT_NEAR(wa.m_particles[i].log_w, wb.m_particles[i].log_w, 1e-9 * (1 + std::abs(wb.m_particles[i].log_w)));
+    spread = std::max(spread, std::abs(wa.m_particles[i].log_w));
+    off_default = std::max(off_default, std::abs(wa.m_particles[i].log_w - wc.m_particles[i].log_w));
+  }
+  EXPECT_GT(spread, 1e-6);       // the weights do differ
+  EXPECT_GT(off_default, 1e-6);  // and the key changed them
+}
+
+TEST(RbpfSlam, PriorJitterSpreadsCopiesOfOneParentAlongACorridor) {
+  // A 40 m corridor 2 m wide: scans pin y and heading but not x. Without resampling, the
+  // particles' spread along x is the proposal's random walk; prior_jitter = 2 widens each
+  // step's draw from sigma to about sqrt(1 + 2^2) sigma.
+  const std::vector<test::Segment> corridor = {{-5, 0, 40, 0}, {-5, 2, 40, 2}};
+  auto spread_x = [&](double jitter) {
+    RbpfOptions o = small_options();
+    o.particles = 30;
+    o.resample_threshold = 0;
+    o.prior_jitter = jitter;
+    RbpfSlam slam(o, odometry::MotionNoise{});
+    for (int k = 0; k <= 300; ++k) {
+      const CPose2D pose(0.03 * k, 1.0, 0.0);
+      slam.process({0.1 * k, pose, test::synthetic_scan(corridor, pose, 541, 4.71238898, 0.3, 8.0)});
+    }
+    double m = 0, s = 0;
+    const auto poses = slam.particle_poses();
+    for (const auto& p : poses) m += p.x() / static_cast<double>(poses.size());
+    for (const auto& p : poses) s += (p.x() - m) * (p.x() - m) / static_cast<double>(poses.size());
+    return std::sqrt(s);
+  };
+  const double plain = spread_x(0), jittered = spread_x(2);
+  EXPECT_GT(plain, 0);
+  EXPECT_GT(jittered, 1.5 * plain) << "plain " << plain << " m, jittered " << jittered << " m";
+}
+
 TEST(RbpfSlam, UpdatesOnlyAfterEnoughMotionButReportsEveryStamp) {
   auto truth = test::loop_path(0.02);
   truth.resize(101);  // 2 m straight
@@ -299,6 +365,12 @@ TEST(RbpfSlam, RejectsBadOptionsAndInput) {
   EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
   o = RbpfOptions{};
   o.resampling = "bogus";
+  EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
+  o = RbpfOptions{};
+  o.weight_beams = -1;
+  EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
+  o = RbpfOptions{};
+  o.prior_jitter = -1;
   EXPECT_THROW(RbpfSlam(o, odometry::MotionNoise{}), std::invalid_argument);
   RbpfSlam slam(RbpfOptions{}, odometry::MotionNoise{});
   EXPECT_THROW(slam.process({0, CPose2D(), nullptr}), std::invalid_argument);

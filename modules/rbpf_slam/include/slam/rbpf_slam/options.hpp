@@ -39,6 +39,8 @@ struct RbpfOptions {
   bool improved_proposal = true;
   std::string proposal = "laplace";
   double temperature = 10.0;
+  double weight_beams = 0.0;  // > 0: weights count each scan as this many independent beams
+  double prior_jitter = 0.0;  // > 0: the match's prior centre is drawn around the prediction
   double resample_threshold = 0.5;
   std::string resampling = "systematic";
   std::string online_estimate = "best";
@@ -94,6 +96,15 @@ void declare_options(Keys& k, RbpfOptions& o) {
            "sampled = Grisetti et al. 2007 (GMapping): match on the scan alone, Gaussian and weight from likelihood x "
            "motion prior at 27 poses around the match, motion model where the match fails.");
   k.add("temperature", o.temperature, "Weights use log-likelihood / temperature (the proposal the full one): one bad scan cannot collapse the filter.");
+  k.add("weight_beams", o.weight_beams,
+        "> 0: an update's log-likelihood weighs as this many independent beams (times weight_beams / end points "
+        "matched) instead of / temperature: neighbouring beams see the same wall, so their errors are not "
+        "independent, and the weights' sharpness no longer depends on how many end points a scan has. 0 = off.");
+  k.add("prior_jitter", o.prior_jitter,
+        "> 0 (laplace proposal): each particle's motion prior is centred on a draw from N(prediction, "
+        "prior_jitter x motion noise), as GMapping matches from a sampled odometry pose: copies of one parent "
+        "then search different basins where the scan is ambiguous (a corridor's axis), so more histories "
+        "survive to a loop. 0 = off.");
   k.add("resample_threshold", o.resample_threshold, "Resample when ESS < this fraction of the particles.");
   k.choice("resampling", o.resampling, {"systematic", "stratified"}, "Resampling scheme.");
   k.choice("online_estimate", o.online_estimate, {"best", "mean"}, "trajectory_online.tum: best particle or weighted mean at each stamp.");
