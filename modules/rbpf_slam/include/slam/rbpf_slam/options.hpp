@@ -103,8 +103,7 @@ void declare_options(Keys& k, RbpfOptions& o) {
   k.add("prior_jitter", o.prior_jitter,
         "> 0 (laplace proposal): each particle's motion prior is centred on a draw from N(prediction, "
         "prior_jitter x motion noise), as GMapping matches from a sampled odometry pose: copies of one parent "
-        "then search different basins where the scan is ambiguous (a corridor's axis), so more histories "
-        "survive to a loop. 0 = off.");
+        "then search different basins where the scan is ambiguous (a corridor's axis). 0 = off.");
   k.add("resample_threshold", o.resample_threshold, "Resample when ESS < this fraction of the particles.");
   k.choice("resampling", o.resampling, {"systematic", "stratified"}, "Resampling scheme.");
   k.choice("online_estimate", o.online_estimate, {"best", "mean"}, "trajectory_online.tum: best particle or weighted mean at each stamp.");
