@@ -286,6 +286,29 @@ TEST(RbpfSlam, PriorJitterSpreadsCopiesOfOneParentAlongACorridor) {
   EXPECT_GT(jittered, 1.5 * plain) << "plain " << plain << " m, jittered " << jittered << " m";
 }
 
+TEST(RbpfSlam, JitterAndBeamWeightsSameSeedSameTrajectoryAnyThreadCount) {
+  // The jitter draws come from each particle's own stream, so they too are the same for any thread count.
+  auto truth = test::loop_path();
+  truth.resize(200);
+  std::vector<std::vector<CPose2D>> runs;
+  for (int threads : {1, 2, 3}) {
+    RbpfOptions o = small_options();
+    o.resample_threshold = 0.9;
+    o.prior_jitter = 1;
+    o.weight_beams = 8;
+    parallel::Arena(threads).run(
+        [&] { runs.push_back(run_filter(o, odometry::MotionNoise{}, truth, drifting_odometry(3)).estimate); });
+  }
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    ASSERT_EQ(runs[k].size(), runs[0].size());
+    for (std::size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[k][i].x(), runs[0][i].x());
+      EXPECT_EQ(runs[k][i].y(), runs[0][i].y());
+      EXPECT_EQ(runs[k][i].phi(), runs[0][i].phi());
+    }
+  }
+}
+
 TEST(RbpfSlam, UpdatesOnlyAfterEnoughMotionButReportsEveryStamp) {
   auto truth = test::loop_path(0.02);
   truth.resize(101);  // 2 m straight
