@@ -28,50 +28,37 @@ Rgb hue_color(double h, double s, double v) {  // HSV -> RGB, h in [0, 1)
   return {clamp8(r * 255), clamp8(g * 255), clamp8(b * 255)};
 }
 
-}  // namespace
-
-FloorTexture make_floor_texture(const World& world) {
-  const FloorStyle& s = world.floor;
-  FloorTexture tex;
-  tex.origin = world.lo;
-  tex.resolution = s.resolution;
-  tex.width = std::max(1, static_cast<int>(std::ceil((world.hi.x - world.lo.x) / s.resolution)));
-  tex.height = std::max(1, static_cast<int>(std::ceil((world.hi.y - world.lo.y) / s.resolution)));
-  tex.rgb.resize(static_cast<std::size_t>(tex.width) * tex.height * 3);
-  const std::uint64_t seed = mix64(s.seed ^ 0xF100Full);
-
-  // Tiles, grout and noise: a pure function of the texel centre, so rows can
-  // be split over threads without changing the result.
-  auto rows = [&](int r0, int r1) {
-    for (int r = r0; r < r1; ++r) {
-      const double y = tex.origin.y + (r + 0.5) * s.resolution;
-      for (int c = 0; c < tex.width; ++c) {
-        const double x = tex.origin.x + (c + 0.5) * s.resolution;
-        const double tx = std::floor(x / s.tile_size), ty = std::floor(y / s.tile_size);
-        const double gx = x - tx * s.tile_size, gy = y - ty * s.tile_size;
-        Rgb base;
-        double shade = 0;
-        if (gx < s.grout_width || gy < s.grout_width) {
-          base = s.grout;
-        } else {
-          const auto ix = static_cast<std::int64_t>(tx), iy = static_cast<std::int64_t>(ty);
-          base = ((ix + iy) & 1) ? s.tile_b : s.tile_a;
-          shade = s.tile_tint * (2 * lattice(ix, iy, seed + 1) - 1);
-        }
-        const double n = 0.65 * value_noise(x / s.noise_scale, y / s.noise_scale, seed + 2) +
-                         0.35 * value_noise(x / (4 * s.noise_scale), y / (4 * s.noise_scale), seed + 3);
-        shade += s.noise_amplitude * n;
-        std::uint8_t* p = &tex.rgb[(static_cast<std::size_t>(r) * tex.width + c) * 3];
-        p[0] = clamp8(base.r + shade);
-        p[1] = clamp8(base.g + shade);
-        p[2] = clamp8(base.b + shade);
-      }
+/// Tiles, grout and noise of texel row r: a pure function of the texel centre, so rows can be
+/// split over threads without changing the result.
+void paint_tile_row(const FloorStyle& s, std::uint64_t seed, FloorTexture& tex, int r) {
+  const double y = tex.origin.y + (r + 0.5) * s.resolution;
+  for (int c = 0; c < tex.width; ++c) {
+    const double x = tex.origin.x + (c + 0.5) * s.resolution;
+    const double tx = std::floor(x / s.tile_size), ty = std::floor(y / s.tile_size);
+    const double gx = x - tx * s.tile_size, gy = y - ty * s.tile_size;
+    Rgb base;
+    double shade = 0;
+    if (gx < s.grout_width || gy < s.grout_width) {
+      base = s.grout;
+    } else {
+      const auto ix = static_cast<std::int64_t>(tx), iy = static_cast<std::int64_t>(ty);
+      base = ((ix + iy) & 1) ? s.tile_b : s.tile_a;
+      shade = s.tile_tint * (2 * lattice(ix, iy, seed + 1) - 1);
     }
-  };
-  parallel::for_each(static_cast<std::size_t>(tex.height), [&](std::size_t r) { rows(static_cast<int>(r), static_cast<int>(r) + 1); });
+    const double n = 0.65 * value_noise(x / s.noise_scale, y / s.noise_scale, seed + 2) +
+                     0.35 * value_noise(x / (4 * s.noise_scale), y / (4 * s.noise_scale), seed + 3);
+    shade += s.noise_amplitude * n;
+    std::uint8_t* p = &tex.rgb[(static_cast<std::size_t>(r) * tex.width + c) * 3];
+    p[0] = clamp8(base.r + shade);
+    p[1] = clamp8(base.g + shade);
+    p[2] = clamp8(base.b + shade);
+  }
+}
 
-  // Coloured patches (discs and rotated squares: stickers, rugs, stains), in
-  // one seeded sequence so they land the same way every run.
+/// Coloured patches (discs and rotated squares: stickers, rugs, stains), in one seeded
+/// sequence so they land the same way every run.
+void paint_patches(const World& world, std::uint64_t seed, FloorTexture& tex) {
+  const FloorStyle& s = world.floor;
   std::mt19937_64 rng(seed + 4);
   std::uniform_real_distribution<double> U(0, 1);
   const double area = (world.hi.x - world.lo.x) * (world.hi.y - world.lo.y);
@@ -100,6 +87,22 @@ FloorTexture make_floor_texture(const World& world) {
       }
     }
   }
+}
+
+}  // namespace
+
+FloorTexture make_floor_texture(const World& world) {
+  const FloorStyle& s = world.floor;
+  FloorTexture tex;
+  tex.origin = world.lo;
+  tex.resolution = s.resolution;
+  tex.width = std::max(1, static_cast<int>(std::ceil((world.hi.x - world.lo.x) / s.resolution)));
+  tex.height = std::max(1, static_cast<int>(std::ceil((world.hi.y - world.lo.y) / s.resolution)));
+  tex.rgb.resize(static_cast<std::size_t>(tex.width) * tex.height * 3);
+  const std::uint64_t seed = mix64(s.seed ^ 0xF100Full);
+  parallel::for_each(static_cast<std::size_t>(tex.height),
+                     [&](std::size_t r) { paint_tile_row(s, seed, tex, static_cast<int>(r)); });
+  paint_patches(world, seed, tex);
   return tex;
 }
 

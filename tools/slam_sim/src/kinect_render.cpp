@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "slam/sim/sensors.hpp"
@@ -46,30 +47,40 @@ io::DepthImage16 render_disparity(const Scene& scene, const kinect::KinectModel&
   return img;
 }
 
-io::ColorImage render_rgb(const Scene& scene, const kinect::KinectModel& k, const mrpt::poses::CPose3D& body,
-                          const KinectOptions& o) {
-  const Rigid cam = to_rigid(optical_pose(body, k));
-  const int w = k.width, h = k.height;
-  const double far = 1000.0;
+namespace {
+
+/// An RGB image being rendered: colours, the depth seen at each pixel and whether it has one yet.
+struct RgbCanvas {
   io::ColorImage img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(static_cast<std::size_t>(w) * h * 3, 0);
-  std::vector<double> zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<double>::infinity());
-  std::vector<std::uint8_t> filled(static_cast<std::size_t>(w) * h, 0);
-  auto put = [&](int c, int r, Rgb col) {
-    std::uint8_t* p = &img.rgb[(static_cast<std::size_t>(r) * w + c) * 3];
+  std::vector<double> zbuf;
+  std::vector<std::uint8_t> filled;
+  RgbCanvas(int w, int h)
+      : zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<double>::infinity()),
+        filled(static_cast<std::size_t>(w) * h, 0) {
+    img.width = w;
+    img.height = h;
+    img.rgb.assign(static_cast<std::size_t>(w) * h * 3, 0);
+  }
+  void put(int c, int r, Rgb col) {
+    std::uint8_t* p = &img.rgb[(static_cast<std::size_t>(r) * img.width + c) * 3];
     p[0] = col.r;
     p[1] = col.g;
     p[2] = col.b;
-  };
-  // 1. Splat each depth ray to its registered pixel. Valid depths use the dd
-  //    of the rounded disparity, exactly what a consumer computes from the PNG.
+  }
+};
+
+constexpr double kFar = 1000.0;
+
+/// 1. Splat each depth ray to its registered pixel, nearest wins. Valid depths use the dd of
+///    the rounded disparity, exactly what a consumer computes from the PNG.
+void splat_depth_rays(const Scene& scene, const kinect::KinectModel& k, const Rigid& cam, const KinectOptions& o,
+                      RgbCanvas& out) {
+  const int w = k.width, h = k.height;
   for (int j = 0; j < h; ++j) {
     const int r = static_cast<int>(std::lround(kinect::KinectModel::rgb_row(j)));
     if (r < 0 || r >= h) continue;
     for (int i = 0; i < w; ++i) {
-      const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), far);
+      const Hit hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), kFar);
       const double depth = hit ? hit.t : std::numeric_limits<double>::infinity();
       double dd = 0;  // infinitely far
       if (hit && hit.t >= o.min_depth && hit.t <= o.max_depth)
@@ -79,37 +90,51 @@ io::ColorImage render_rgb(const Scene& scene, const kinect::KinectModel& k, cons
       const int c = static_cast<int>(std::lround(kinect::KinectModel::rgb_col(i, dd)));
       if (c < 0 || c >= w) continue;
       const std::size_t px = static_cast<std::size_t>(r) * w + c;
-      if (depth < zbuf[px] || !filled[px]) {  // nearest wins
-        zbuf[px] = depth;
-        filled[px] = 1;
-        put(c, r, hit ? hit.color : kBackground);
+      if (depth < out.zbuf[px] || !out.filled[px]) {
+        out.zbuf[px] = depth;
+        out.filled[px] = 1;
+        out.put(c, r, hit ? hit.color : kBackground);
       }
     }
   }
-  // 2. Fill the rest: invert the registration for the pixel (the column
-  //    depends on dd, so iterate from a neighbour's dd) and cast that ray.
+}
+
+/// 2. Fill the rest: invert the registration for the pixel (the column depends on dd, so
+///    iterate from a neighbour's dd) and cast that ray.
+void fill_unsplatted(const Scene& scene, const kinect::KinectModel& k, const Rigid& cam, RgbCanvas& out) {
+  const int w = k.width, h = k.height;
   const double s = 585.051 / 526.37;
   for (int r = 0; r < h; ++r) {
     const double j = (r * 585.051 - 16662.0) / 526.37;
     double dd = 1.03 / 2.0;
     for (int c = 0; c < w; ++c) {
       const std::size_t px = static_cast<std::size_t>(r) * w + c;
-      if (filled[px]) {
-        if (std::isfinite(zbuf[px])) dd = 1.03 / zbuf[px];
+      if (out.filled[px]) {
+        if (std::isfinite(out.zbuf[px])) dd = 1.03 / out.zbuf[px];
         continue;
       }
       Hit hit;
       for (int it = 0; it < 3; ++it) {
         const double i = c * s - (19276.0 - 4.5 * 1750.46 * dd) / 526.37;
-        hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), far);
+        hit = scene.cast(cam.t, pixel_ray(k, cam, i, j), kFar);
         const double next = hit ? 1.03 / hit.t : 0.0;
         if (std::abs(next - dd) < 1e-4) break;
         dd = next;
       }
-      put(c, r, hit ? hit.color : kBackground);
+      out.put(c, r, hit ? hit.color : kBackground);
     }
   }
-  return img;
+}
+
+}  // namespace
+
+io::ColorImage render_rgb(const Scene& scene, const kinect::KinectModel& k, const mrpt::poses::CPose3D& body,
+                          const KinectOptions& o) {
+  const Rigid cam = to_rigid(optical_pose(body, k));
+  RgbCanvas canvas(k.width, k.height);
+  splat_depth_rays(scene, k, cam, o, canvas);
+  fill_unsplatted(scene, k, cam, canvas);
+  return std::move(canvas.img);
 }
 
 }  // namespace slam::sim

@@ -60,46 +60,53 @@ void Scene::add_solid_planes(Solid& s, V2 c, double yaw, double hx, double hy) c
   add({0, 0, -1}, 0, side);  // bottom, on the floor
 }
 
+Scene::Solid Scene::box_solid(const Box& b) const {
+  Solid s;
+  s.faces[0] = static_cast<std::uint8_t>(HitKind::Obstacle);
+  add_solid_planes(s, b.center, b.yaw, b.size.x / 2, b.size.y / 2);
+  s.planes[s.n] = {{0, 0, 1}, b.height};
+  s.faces[s.n++] = static_cast<std::uint8_t>(HitKind::Obstacle);
+  s.color = b.color;
+  s.material = b.material;
+  return s;
+}
+
+Scene::Solid Scene::ramp_solid(const Ramp& r) const {
+  Solid s;
+  s.faces[0] = static_cast<std::uint8_t>(HitKind::RampTop);
+  add_solid_planes(s, r.center, r.yaw, r.length / 2, r.width / 2);
+  // Up slope z <= k (u + L/2), top z <= rise, down slope z <= k (L/2 - u),
+  // with u = e1 . (p - c) and k = rise / slope length.
+  const double k = r.rise / ((r.length - r.flat) / 2);
+  const V3 e1{std::cos(r.yaw), std::sin(r.yaw), 0};
+  const double e1c = e1.x * r.center.x + e1.y * r.center.y;
+  const auto top = static_cast<std::uint8_t>(HitKind::RampTop);
+  s.planes[s.n] = {{-k * e1.x, -k * e1.y, 1}, k * r.length / 2 - k * e1c};
+  s.faces[s.n++] = top;
+  s.planes[s.n] = {{k * e1.x, k * e1.y, 1}, k * r.length / 2 + k * e1c};
+  s.faces[s.n++] = top;
+  s.planes[s.n] = {{0, 0, 1}, r.rise};
+  s.faces[s.n++] = top;
+  s.color = r.side_color;
+  return s;
+}
+
 Scene::Scene(const World& world, const FloorTexture* floor, double cell_size)
     : world_(world), floor_(floor), seed_(mix64(world.floor.seed ^ 0x3A11ull)), cell_(cell_size) {
   for (const auto& w : world.walls)
     if (w.material != Material::Glass) walls_.push_back(w);
-  for (const auto& b : world.boxes) {
-    if (b.material == Material::Glass) continue;
-    Solid s;
-    s.faces[0] = static_cast<std::uint8_t>(HitKind::Obstacle);
-    add_solid_planes(s, b.center, b.yaw, b.size.x / 2, b.size.y / 2);
-    s.planes[s.n] = {{0, 0, 1}, b.height};
-    s.faces[s.n++] = static_cast<std::uint8_t>(HitKind::Obstacle);
-    s.color = b.color;
-    s.material = b.material;
-    solids_.push_back(s);
-  }
-  for (const auto& r : world.ramps) {
-    Solid s;
-    s.faces[0] = static_cast<std::uint8_t>(HitKind::RampTop);
-    add_solid_planes(s, r.center, r.yaw, r.length / 2, r.width / 2);
-    // Up slope z <= k (u + L/2), top z <= rise, down slope z <= k (L/2 - u),
-    // with u = e1 . (p - c) and k = rise / slope length.
-    const double k = r.rise / ((r.length - r.flat) / 2);
-    const V3 e1{std::cos(r.yaw), std::sin(r.yaw), 0};
-    const double e1c = e1.x * r.center.x + e1.y * r.center.y;
-    const auto top = static_cast<std::uint8_t>(HitKind::RampTop);
-    s.planes[s.n] = {{-k * e1.x, -k * e1.y, 1}, k * r.length / 2 - k * e1c};
-    s.faces[s.n++] = top;
-    s.planes[s.n] = {{k * e1.x, k * e1.y, 1}, k * r.length / 2 + k * e1c};
-    s.faces[s.n++] = top;
-    s.planes[s.n] = {{0, 0, 1}, r.rise};
-    s.faces[s.n++] = top;
-    s.color = r.side_color;
-    solids_.push_back(s);
-  }
+  for (const auto& b : world.boxes)
+    if (b.material != Material::Glass) solids_.push_back(box_solid(b));
+  for (const auto& r : world.ramps) solids_.push_back(ramp_solid(r));
   for (const auto& c : world.cylinders)
     if (c.material != Material::Glass) cylinders_.push_back(c);
+  build_grid();
+}
 
-  lo_ = world.lo;
-  nx_ = std::max(1, static_cast<int>(std::ceil((world.hi.x - world.lo.x) / cell_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil((world.hi.y - world.lo.y) / cell_)));
+void Scene::build_grid() {
+  lo_ = world_.lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil((world_.hi.x - world_.lo.x) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((world_.hi.y - world_.lo.y) / cell_)));
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx_) * ny_);
   auto cell_range = [&](V2 a, V2 b, int& x0, int& y0, int& x1, int& y1) {
     x0 = std::clamp(static_cast<int>(std::floor((std::min(a.x, b.x) - lo_.x) / cell_)) - 0, 0, nx_ - 1);
@@ -126,9 +133,9 @@ Scene::Scene(const World& world, const FloorTexture* floor, double cell_size)
       for (int x = x0; x <= x1; ++x) cells[static_cast<std::size_t>(y) * nx_ + x].push_back(id);
   };
   std::uint32_t si = 0;
-  for (const auto& b : world.boxes)
+  for (const auto& b : world_.boxes)
     if (b.material != Material::Glass) add_box(kSolid | si++, b.center, 0.5 * std::hypot(b.size.x, b.size.y) + pad);
-  for (const auto& r : world.ramps) add_box(kSolid | si++, r.center, 0.5 * std::hypot(r.length, r.width) + pad);
+  for (const auto& r : world_.ramps) add_box(kSolid | si++, r.center, 0.5 * std::hypot(r.length, r.width) + pad);
   for (std::uint32_t i = 0; i < cylinders_.size(); ++i)
     add_box(kCylinder | i, cylinders_[i].center, cylinders_[i].radius + pad);
   start_.assign(cells.size() + 1, 0);

@@ -48,6 +48,10 @@ class Scene {
     Material material = Material::Normal;
   };
   void add_solid_planes(Solid& s, V2 center, double yaw, double hx, double hy) const;
+  Solid box_solid(const Box& b) const;
+  Solid ramp_solid(const Ramp& r) const;
+  /// The uniform grid over the primitives (start_, items_).
+  void build_grid();
   void hit_wall(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) const;
   void hit_solid(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) const;
   void hit_cylinder(std::uint32_t i, V3 o, V3 d, double t_end, Hit& best) const;
