@@ -422,6 +422,22 @@ void write_hokuyo_npz(const fs::path& out, const std::string& N, double t0, cons
                 true);
 }
 
+/// Kinect<N>.npz: the frames' stamps. It needs at least one stamp per stream to load; an empty
+/// run keeps the key with no samples.
+void write_kinect_npz(const fs::path& out, const std::string& N, double t0, const std::vector<double>& td,
+                      const std::vector<double>& tr) {
+  io::write_npz((out / ("Kinect" + N + ".npz")).string(),
+                {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
+                 {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
+                true);
+}
+
+void create_output_folder(const fs::path& folder, const std::string& out_dir) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) io::fail(out_dir, "cannot create output folder: " + ec.message());
+}
+
 }  // namespace
 
 SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOptions& opt) {
@@ -430,9 +446,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
         if (opt.progress) opt.progress(stage, done, total);
       };
   const fs::path out(out_dir), gt = out / "ground_truth";
-  std::error_code ec;
-  fs::create_directories(gt, ec);
-  if (ec) io::fail(out_dir, "cannot create output folder: " + ec.message());
+  create_output_folder(gt, out_dir);
   const std::string N = std::to_string(sc.dataset);
   const double t0 = sc.start_time;
 
@@ -474,12 +488,7 @@ SimSummary simulate(const Scenario& sc, const std::string& out_dir, const SimOpt
   if (sc.kinect.enabled) render_kinect_frames(sc, motion, scene, td, tr, ddir, rdir, progress);
   remove_stale(ddir, "disparity" + N, td.size());
   remove_stale(rdir, "rgb" + N, tr.size());
-  // Kinect<N>.npz needs at least one stamp per stream to load; an empty run keeps the key with no samples.
-  if (!carmen)
-    io::write_npz((out / ("Kinect" + N + ".npz")).string(),
-                  {{"disparity_time_stamps", NpyArray::from_double(absolute(td, t0), {td.size()})},
-                   {"rgb_time_stamps", NpyArray::from_double(absolute(tr, t0), {tr.size()})}},
-                  true);
+  if (!carmen) write_kinect_npz(out, N, t0, td, tr);
 
   // Ground truth.
   progress("ground truth", 0, 1);

@@ -146,26 +146,37 @@ void steer(const MotionOptions& m, const std::vector<V2>& targets, std::size_t i
   w_des = std::clamp(3.0 * err, -m.max_yaw_rate, m.max_yaw_rate);
 }
 
-TrueMotion waypoint_motion(const Scenario& sc) {
-  const MotionOptions& m = sc.motion;
+/// The first waypoint, facing the second (or start_yaw).
+ControlSegment start_segment(const MotionOptions& m) {
   const auto& wp = m.waypoints;
-  const std::vector<V2> targets = route_targets(m);
-  std::vector<ControlSegment> segs;
   ControlSegment first;
   first.x = wp[0].x;
   first.y = wp[0].y;
   first.yaw = std::isnan(m.start_yaw) ? std::atan2(wp[1].y - wp[0].y, wp[1].x - wp[0].x) : m.start_yaw;
+  return first;
+}
+
+/// Simulated driving before giving up: an hour, plus ten times the time the waypoint path
+/// takes at full speed (long runs through large buildings).
+double driving_limit(const MotionOptions& m, const std::vector<V2>& targets) {
+  const auto& wp = m.waypoints;
+  double route = 0;
+  for (std::size_t k = 0; k < targets.size(); ++k) route += norm(targets[k] - (k ? targets[k - 1] : wp[0]));
+  return 3600 + 10 * route / m.max_speed;
+}
+
+TrueMotion waypoint_motion(const Scenario& sc) {
+  const MotionOptions& m = sc.motion;
+  const std::vector<V2> targets = route_targets(m);
+  std::vector<ControlSegment> segs;
+  const ControlSegment first = start_segment(m);
   segs.push_back(first);  // standing still until start_pause
 
   double t = m.start_pause, v = 0, w = 0;
   double x = first.x, y = first.y, yaw = first.yaw;
   std::size_t i = 0;
   const double dt = m.step;
-  // Simulated driving before giving up: an hour, plus ten times the time the
-  // waypoint path takes at full speed (long runs through large buildings).
-  double route = 0;
-  for (std::size_t k = 0; k < targets.size(); ++k) route += norm(targets[k] - (k ? targets[k - 1] : wp[0]));
-  const double limit = 3600 + 10 * route / m.max_speed;
+  const double limit = driving_limit(m, targets);
   bool stopping = false;
   std::vector<Jump> jumps;
   const Teleport* jump = nullptr;  // due at this control step
