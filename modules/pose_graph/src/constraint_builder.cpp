@@ -6,6 +6,7 @@
 #include "keyframes.hpp"
 #include "slam/parallel/parallel.hpp"
 #include "slam/scan_matching/branch_and_bound.hpp"
+#include "slam/scan_matching/scan_points.hpp"
 
 namespace slam::pose_graph {
 
@@ -78,6 +79,18 @@ bool ConstraintBuilder::add_loop_closures(Graph& graph, Submaps& submaps, int k)
   return added;
 }
 
+std::vector<Point2> ConstraintBuilder::local_submap(const Graph& graph, int k, int n) const {
+  const auto& kf = graph.keyframes;
+  if (n <= 1) return kf[k].match_points;
+  // The sequential chain is right over a few metres: the keyframes before k
+  // in k's frame show the corridor around it (the doors, rooms and turns
+  // that set one room of a row apart from the next).
+  std::vector<Point2> pts;
+  const CPose2D inv = -graph.poses[k];
+  for (int j = std::max(0, k - n + 1); j <= k; ++j) append_transformed(kf[j].match_points, inv + graph.poses[j], pts);
+  return scan_matching::voxel_filter(pts, o_.match_voxel);
+}
+
 std::vector<Edge> ConstraintBuilder::match(const Graph& graph, Submaps& submaps, int k, const CPose2D& world,
                                            const std::vector<int>& ids, const Window& window, double min_score,
                                            bool wide) {
@@ -85,23 +98,32 @@ std::vector<Edge> ConstraintBuilder::match(const Graph& graph, Submaps& submaps,
   // (its own sequential match): the bar scales with the sensor and the scene.
   const double relative = wide ? std::max(o_.loop_relative_score, o_.loop_wide_relative_score) : o_.loop_relative_score;
   if (ids.empty() || (wide && graph.local_score[k] <= 0)) return {};
-  submaps.ensure_pyramids(ids);
+  const bool merged = wide && o_.loop_wide_target_submaps > 0;
+  if (!merged) submaps.ensure_pyramids(ids);
   const auto& est = graph.poses;
   const auto& points = graph.keyframes[k].match_points;
+  const int n = wide ? o_.loop_wide_query_keyframes : o_.loop_query_keyframes;
+  // The search places the query (the scan, or its local submap); the scan
+  // alone is then scored where the query put it, so the bars keep their meaning.
+  const std::vector<Point2> query = local_submap(graph, k, n);
+  const double prune = n > 1 ? o_.loop_query_min_score : min_score;
   std::vector<scan_matching::Refinement> res(ids.size());
   parallel::for_each(ids.size(), [&](std::size_t i) {
     const Submap& m = submaps[ids[i]];
+    const auto target = merged ? submaps.merged_pyramid(graph, k, ids[i], o_.loop_wide_target_submaps) : m.pyramid;
+    const auto& pyramid = *target;
     scan_matching::SearchWindow so = window(m);
-    if (wide) so.min_score = min_score;
+    if (wide) so.min_score = prune;
     const CPose2D guess = world - est[m.first];
-    const auto coarse = correlative_search(*m.pyramid, points, guess, so);
-    res[i] = refine_pose((*m.pyramid)[0], points, coarse.pose, {}, {});
+    const auto coarse = correlative_search(pyramid, query, guess, so);
+    const CPose2D placed = n > 1 ? refine_pose(pyramid[0], query, coarse.pose, {}, {}).pose : coarse.pose;
+    res[i] = refine_pose(pyramid[0], points, placed, {}, {});
     if ((res[i].pose - coarse.pose).norm() > 2 * o_.grid_resolution) res[i].score = 0;
     if (!wide || coarse.score <= 0 || res[i].score < min_score) return;
     // Look-alike rooms: another place, clearly apart, that fits nearly as well.
     so.min_score = o_.loop_wide_ambiguity * coarse.score;
     so.exclude = coarse.pose, so.exclude_radius = o_.loop_wide_distinct, so.exclude_angle = M_PI;
-    if (correlative_search(*m.pyramid, points, guess, so).score > 0) res[i].score = 0;
+    if (correlative_search(pyramid, query, guess, so).score > 0) res[i].score = 0;
   });
   (wide ? st_.loop_wide_searches : st_.loop_closures_tested) += ids.size();
   std::vector<Edge> out;

@@ -35,6 +35,9 @@ class ConstraintBuilder {
   /// (and, when `wide`, the ambiguity check).
   std::vector<Edge> match(const Graph& graph, Submaps& submaps, int k, const mrpt::poses::CPose2D& world,
                           const std::vector<int>& ids, const Window& window, double min_score, bool wide);
+  /// Keyframe k's points with those of the n-1 keyframes before it, in k's
+  /// frame, thinned to match_voxel (n <= 1: the keyframe's scan).
+  std::vector<Point2> local_submap(const Graph& graph, int k, int n) const;
   /// Where the recent closures that the estimate does not yet follow put keyframe k.
   std::vector<mrpt::poses::CPose2D> pending_poses(const Graph& graph, int k) const;
   std::vector<Edge> wide_search(const Graph& graph, Submaps& submaps, int k);

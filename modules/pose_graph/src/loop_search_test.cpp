@@ -84,6 +84,40 @@ TEST(WideLoopSearch, LookAlikeCorridorsAreNotMerged) {
                                          << st.loop_closures_rejected << ", wide matches " << st.loop_wide_matches;
 }
 
+TEST(WideLoopSearch, TheLocalSubmapPlacesAKeyframeInARowOfLookAlikeRooms) {
+  // The wheels slip along the north corridor only (8 % short over 38 m): the
+  // second lap comes back into the room row one room (3 m) ahead. One scan
+  // fits the room the estimate says and its neighbours alike (the range is
+  // too short to see the row's ends); the keyframes before it, round the
+  // corner, fix which room it is.
+  const auto truth = room_row_path();
+  std::vector<CPose2D> odo{truth[0]};
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    const CPose2D d = truth[i] - truth[i - 1];
+    const double s = std::cos(truth[i].phi()) < -0.9 ? 0.947 : 1.0;
+    odo.push_back(odo.back() + CPose2D(d.x() * s, d.y() * s, d.phi()));
+  }
+  const auto scans = scans_of(room_row_world(), truth, 5.0);
+  RefineOptions o = drifting_chain();
+  o.loop_wide_every = 1, o.loop_wide_candidates = 3, o.loop_wide_retry = 5, o.loop_wide_follow = true;
+  o.loop_wide_xy = 1.0, o.loop_wide_per_m = 0.04, o.loop_wide_max_window = 6;
+  o.loop_wide_angular = 0.35, o.loop_wide_angular_per_m = 0;
+  RefineStats single_stats;
+  const auto a = refine_trajectory(odo, scans, o, &single_stats);
+  ASSERT_GT(distance(odo.back(), truth.back()), 1.0) << "the drift must exceed the near window";
+  o.loop_wide_query_keyframes = 25, o.loop_wide_target_submaps = 1;
+  RefineStats st;
+  const auto b = refine_trajectory(odo, scans, o, &st);
+  // The second pass along the row: from the last corner on.
+  std::size_t row = truth.size() - 1;
+  while (row > 0 && std::cos(truth[row - 1].phi()) > 0.99) --row;
+  const auto second_pass = [&](const std::vector<CPose2D>& out) {
+    return worst_error({out.begin() + row, out.end()}, {truth.begin() + row, truth.end()});
+  };
+  EXPECT_GT(second_pass(a), 1.0) << "one scan cannot tell the rooms apart";
+  EXPECT_LT(second_pass(b), 0.3) << "accepted " << st.loop_closures_accepted << ", wide matches " << st.loop_wide_matches;
+}
+
 TEST(WideLoopSearch, AWrongClosureOfferedIsRejected) {
   // A 40-node ring with exact sequential edges, three true closures and one
   // 2 m off: optimising keeps the true ones, drops the wrong one and leaves

@@ -6,6 +6,7 @@
 
 #include "keyframes.hpp"
 #include "slam/parallel/parallel.hpp"
+#include "slam/scan_matching/scan_points.hpp"
 
 namespace slam::pose_graph {
 
@@ -67,6 +68,20 @@ void Submaps::ensure_pyramids(const std::vector<int>& ids) {
     submaps_[cache_.front()].pyramid.reset();
     cache_.pop_front();
   }
+}
+
+std::shared_ptr<const std::vector<LikelihoodGrid>> Submaps::merged_pyramid(const Graph& graph, int k, int id,
+                                                                            int r) const {
+  const CPose2D inv = -graph.poses[submaps_[id].first];
+  std::vector<Point2> pts;
+  const int lo = std::max(0, id - r), hi = std::min(static_cast<int>(submaps_.size()) - 1, id + r);
+  for (int s = lo; s <= hi; ++s)
+    if (s == id || submaps_[s].last <= k - o_.loop_min_gap)
+      append_transformed(submaps_[s].points, inv + graph.poses[submaps_[s].first], pts);
+  return std::make_shared<const std::vector<LikelihoodGrid>>(
+      build_pyramid(LikelihoodGrid(scan_matching::voxel_filter(pts, o_.grid_resolution), o_.grid_resolution,
+                                   o_.grid_sigma),
+                    o_.loop_branch_depth));
 }
 
 void Submaps::release_pyramids(const std::vector<int>& ids) {

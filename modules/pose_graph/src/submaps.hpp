@@ -41,6 +41,10 @@ class Submaps {
   /// Builds the missing grid pyramids of these submaps; keeps the most
   /// recently used ones only (memory), which changes speed, not results.
   void ensure_pyramids(const std::vector<int>& ids);
+  /// A pyramid of submap `id` merged with up to `r` neighbours on each side
+  /// (those that end loop_min_gap keyframes before k), in submap id's frame.
+  /// Not cached: the wide search uses each once per loop_wide_retry.
+  std::shared_ptr<const std::vector<LikelihoodGrid>> merged_pyramid(const Graph& graph, int k, int id, int r) const;
   /// Frees these submaps' pyramids (the wide search's far submaps: tried
   /// once per loop_wide_retry, they would only crowd the cache).
   void release_pyramids(const std::vector<int>& ids);

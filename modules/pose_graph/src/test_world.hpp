@@ -27,8 +27,9 @@ inline void add_box(std::vector<Segment>& w, double x0, double y0, double x1, do
 }
 
 /// Analytic ray casting: 181 beams over the front 180 deg of a laser mounted
-/// 0.1 m ahead of the robot centre.
-inline mrpt::obs::CObservation2DRangeScan::Ptr cast(const std::vector<Segment>& world, const CPose2D& robot) {
+/// 0.1 m ahead of the robot centre, returns up to `range` m.
+inline mrpt::obs::CObservation2DRangeScan::Ptr cast(const std::vector<Segment>& world, const CPose2D& robot,
+                                                    double range = 29.0) {
   auto scan = mrpt::obs::CObservation2DRangeScan::Create();
   scan->aperture = static_cast<float>(M_PI);
   scan->rightToLeft = true;
@@ -47,7 +48,7 @@ inline mrpt::obs::CObservation2DRangeScan::Ptr cast(const std::vector<Segment>& 
       const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
       if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
     }
-    const bool ok = best < 29.0;
+    const bool ok = best < range;
     scan->setScanRange(i, ok ? static_cast<float>(best) : 30.f);
     scan->setScanRangeValidity(i, ok);
   }
@@ -84,9 +85,9 @@ inline std::vector<CPose2D> drifting_odometry(const std::vector<CPose2D>& truth,
   return odo;
 }
 
-inline Scans scans_of(const std::vector<Segment>& world, const std::vector<CPose2D>& truth) {
+inline Scans scans_of(const std::vector<Segment>& world, const std::vector<CPose2D>& truth, double range = 29.0) {
   Scans s;
-  for (const auto& p : truth) s.push_back(cast(world, p));
+  for (const auto& p : truth) s.push_back(cast(world, p, range));
   return s;
 }
 
@@ -122,5 +123,26 @@ inline std::vector<Segment> twin_corridors() {
 
 // Along corridor A, across the join, back along corridor B.
 inline std::vector<CPose2D> twin_corridors_path() { return drive({{1, 0}, {21.5, 0}, {21.5, 6}, {1, 6}}); }
+
+// A ring corridor (2 m wide) around a 36 x 10 m block whose south side is a
+// row of identical rooms (3 m pitch, a 1 m door each). Seen with a short
+// range, one scan of the row fits every room alike; only the corners tell
+// where in the row it is.
+inline std::vector<Segment> room_row_world() {
+  std::vector<Segment> w;
+  add_box(w, 2, 2, 38, 12);
+  w.push_back({0, 0, 0, 14}), w.push_back({0, 14, 40, 14}), w.push_back({40, 14, 40, 0});
+  w.push_back({0, 0, 2, 0}), w.push_back({38, 0, 40, 0}), w.push_back({2, -4, 38, -4});
+  for (double x = 2; x < 38; x += 3) {
+    w.push_back({x, -4, x, 0}), w.push_back({x, 0, x + 1, 0}), w.push_back({x + 2, 0, x + 3, 0});
+  }
+  w.push_back({38, -4, 38, 0});
+  add_box(w, 0, 6, 0.4, 6.6), add_box(w, 39.6, 8, 40, 8.5);  // the north corridor is bare
+  return w;
+}
+
+// From the south-west corner along the room row, once round the ring, and
+// along the room row again.
+inline std::vector<CPose2D> room_row_path() { return drive({{1, 1}, {39, 1}, {39, 13}, {1, 13}, {1, 1}, {14, 1}}); }
 
 }  // namespace slam::pose_graph::test
