@@ -20,5 +20,5 @@ target_link_libraries(slam_pose_graph PUBLIC mrpt::obs mrpt::poses PRIVATE slam:
 slam_warnings(slam_pose_graph)
 
 slam_test(pose_graph_test SOURCES src/refine_test.cpp LIBS slam::pose_graph slam::parallel)
-slam_test(pose_graph_loop_search_test SOURCES src/loop_search_test.cpp LIBS slam::pose_graph slam::scan_matching)
+slam_test(pose_graph_loop_search_test SOURCES src/loop_search_test.cpp LIBS slam::pose_graph slam::scan_matching slam::parallel)
 slam_test(pose_graph_consistency_test SOURCES src/consistency_test.cpp LIBS slam::pose_graph)

@@ -8,6 +8,7 @@
 
 #include "graph.hpp"
 #include "optimizer.hpp"
+#include "slam/parallel/parallel.hpp"
 #include "slam/pose_graph/refine.hpp"
 #include "test_world.hpp"
 
@@ -116,6 +117,9 @@ TEST(WideLoopSearch, TheLocalSubmapPlacesAKeyframeInARowOfLookAlikeRooms) {
   };
   EXPECT_GT(second_pass(a), 1.0) << "one scan cannot tell the rooms apart";
   EXPECT_LT(second_pass(b), 0.5) << "accepted " << st.loop_closures_accepted << ", wide matches " << st.loop_wide_matches;
+  std::vector<CPose2D> one_thread;
+  slam::parallel::Arena(1).run([&] { one_thread = refine_trajectory(odo, scans, o); });
+  for (std::size_t i = 0; i < b.size(); ++i) ASSERT_EQ(b[i], one_thread[i]) << "deterministic, whatever the threads";
 }
 
 TEST(WideLoopSearch, AWrongClosureOfferedIsRejected) {
