@@ -98,7 +98,8 @@ std::vector<Edge> ConstraintBuilder::match(const Graph& graph, Submaps& submaps,
   // (its own sequential match): the bar scales with the sensor and the scene.
   const double relative = wide ? std::max(o_.loop_relative_score, o_.loop_wide_relative_score) : o_.loop_relative_score;
   if (ids.empty() || (wide && graph.local_score[k] <= 0)) return {};
-  submaps.ensure_pyramids(graph, k, ids);
+  const bool merged = wide && o_.loop_wide_target_submaps > 0;
+  if (!merged) submaps.ensure_pyramids(ids);
   const auto& est = graph.poses;
   const auto& points = graph.keyframes[k].match_points;
   const int n = wide ? o_.loop_wide_query_keyframes : o_.loop_query_keyframes;
@@ -109,7 +110,8 @@ std::vector<Edge> ConstraintBuilder::match(const Graph& graph, Submaps& submaps,
   std::vector<scan_matching::Refinement> res(ids.size());
   parallel::for_each(ids.size(), [&](std::size_t i) {
     const Submap& m = submaps[ids[i]];
-    const auto& pyramid = *m.pyramid;
+    const auto target = merged ? submaps.merged_pyramid(graph, k, ids[i], o_.loop_wide_target_submaps) : m.pyramid;
+    const auto& pyramid = *target;
     scan_matching::SearchWindow so = window(m);
     if (wide) so.min_score = prune;
     const CPose2D guess = world - est[m.first];

@@ -106,7 +106,7 @@ TEST(WideLoopSearch, TheLocalSubmapPlacesAKeyframeInARowOfLookAlikeRooms) {
   RefineStats single_stats;
   const auto a = refine_trajectory(odo, scans, o, &single_stats);
   ASSERT_GT(distance(odo.back(), truth.back()), 1.0) << "the drift must exceed the near window";
-  o.loop_wide_query_keyframes = 25, o.loop_target_submaps = 1;
+  o.loop_wide_query_keyframes = 25, o.loop_wide_target_submaps = 1;
   RefineStats st;
   const auto b = refine_trajectory(odo, scans, o, &st);
   // The second pass along the row: from the last corner on.
@@ -116,7 +116,7 @@ TEST(WideLoopSearch, TheLocalSubmapPlacesAKeyframeInARowOfLookAlikeRooms) {
     return worst_error({out.begin() + row, out.end()}, {truth.begin() + row, truth.end()});
   };
   EXPECT_GT(second_pass(a), 1.0) << "one scan cannot tell the rooms apart";
-  EXPECT_LT(second_pass(b), 0.5) << "accepted " << st.loop_closures_accepted << ", wide matches " << st.loop_wide_matches;
+  EXPECT_LT(second_pass(b), 0.3) << "accepted " << st.loop_closures_accepted << ", wide matches " << st.loop_wide_matches;
   std::vector<CPose2D> one_thread;
   slam::parallel::Arena(1).run([&] { one_thread = refine_trajectory(odo, scans, o); });
   for (std::size_t i = 0; i < b.size(); ++i) ASSERT_EQ(b[i], one_thread[i]) << "deterministic, whatever the threads";

@@ -52,21 +52,7 @@ std::vector<int> Submaps::candidates(const Graph& graph, int k, const CPose2D& p
   return ids;
 }
 
-std::vector<Point2> Submaps::target_points(const Graph& graph, int k, int id) const {
-  const int r = o_.loop_target_submaps;
-  if (r <= 0) return submaps_[id].points;
-  // A wider query needs a target as wide: the submap alone favours the
-  // placement that overlaps it most, not the right one.
-  const CPose2D inv = -graph.poses[submaps_[id].first];
-  std::vector<Point2> pts;
-  const int lo = std::max(0, id - r), hi = std::min(static_cast<int>(submaps_.size()) - 1, id + r);
-  for (int s = lo; s <= hi; ++s)
-    if (s == id || submaps_[s].last <= k - o_.loop_min_gap)
-      append_transformed(submaps_[s].points, inv + graph.poses[submaps_[s].first], pts);
-  return scan_matching::voxel_filter(pts, o_.grid_resolution);
-}
-
-void Submaps::ensure_pyramids(const Graph& graph, int k, const std::vector<int>& ids) {
+void Submaps::ensure_pyramids(const std::vector<int>& ids) {
   std::vector<int> missing;
   for (int id : ids) {
     cache_.erase(std::remove(cache_.begin(), cache_.end(), id), cache_.end());
@@ -76,13 +62,26 @@ void Submaps::ensure_pyramids(const Graph& graph, int k, const std::vector<int>&
   parallel::for_each(missing.size(), [&](std::size_t i) {
     Submap& m = submaps_[missing[i]];
     m.pyramid = std::make_shared<const std::vector<LikelihoodGrid>>(
-        build_pyramid(LikelihoodGrid(target_points(graph, k, missing[i]), o_.grid_resolution, o_.grid_sigma),
-                      o_.loop_branch_depth));
+        build_pyramid(LikelihoodGrid(m.points, o_.grid_resolution, o_.grid_sigma), o_.loop_branch_depth));
   });
   while (static_cast<int>(cache_.size()) > std::max(o_.loop_cached_submaps, static_cast<int>(ids.size()))) {
     submaps_[cache_.front()].pyramid.reset();
     cache_.pop_front();
   }
+}
+
+std::shared_ptr<const std::vector<LikelihoodGrid>> Submaps::merged_pyramid(const Graph& graph, int k, int id,
+                                                                            int r) const {
+  const CPose2D inv = -graph.poses[submaps_[id].first];
+  std::vector<Point2> pts;
+  const int lo = std::max(0, id - r), hi = std::min(static_cast<int>(submaps_.size()) - 1, id + r);
+  for (int s = lo; s <= hi; ++s)
+    if (s == id || submaps_[s].last <= k - o_.loop_min_gap)
+      append_transformed(submaps_[s].points, inv + graph.poses[submaps_[s].first], pts);
+  return std::make_shared<const std::vector<LikelihoodGrid>>(
+      build_pyramid(LikelihoodGrid(scan_matching::voxel_filter(pts, o_.grid_resolution), o_.grid_resolution,
+                                   o_.grid_sigma),
+                    o_.loop_branch_depth));
 }
 
 void Submaps::release_pyramids(const std::vector<int>& ids) {

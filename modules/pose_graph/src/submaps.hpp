@@ -38,10 +38,13 @@ class Submaps {
   /// Marks the ones returned as tried at k.
   template <class Bound>
   std::vector<int> wide_candidates(const Graph& graph, int k, Bound bound);
-  /// Builds the missing grid pyramids of these submaps (each merged with its
-  /// loop_target_submaps neighbours that end loop_min_gap keyframes before
-  /// k); keeps the most recently used ones only (memory).
-  void ensure_pyramids(const Graph& graph, int k, const std::vector<int>& ids);
+  /// Builds the missing grid pyramids of these submaps; keeps the most
+  /// recently used ones only (memory), which changes speed, not results.
+  void ensure_pyramids(const std::vector<int>& ids);
+  /// A pyramid of submap `id` merged with up to `r` neighbours on each side
+  /// (those that end loop_min_gap keyframes before k), in submap id's frame.
+  /// Not cached: the wide search uses each once per loop_wide_retry.
+  std::shared_ptr<const std::vector<LikelihoodGrid>> merged_pyramid(const Graph& graph, int k, int id, int r) const;
   /// Frees these submaps' pyramids (the wide search's far submaps: tried
   /// once per loop_wide_retry, they would only crowd the cache).
   void release_pyramids(const std::vector<int>& ids);
@@ -51,7 +54,6 @@ class Submaps {
 
  private:
   const RefineOptions& o_;
-  std::vector<Point2> target_points(const Graph& graph, int k, int id) const;
   std::vector<int> eligible(const Graph& graph, int k, const mrpt::poses::CPose2D& pose,
                             std::vector<double>& distance) const;
 

@@ -33,7 +33,7 @@ struct RefineOptions {
   double loop_wide_relative_score = 0.92;
   bool loop_wide_follow = false;
   // Match the keyframe's local submap (it and the keyframes before it), not its scan alone (1 = scan)
-  int loop_query_keyframes = 1, loop_wide_query_keyframes = 1, loop_target_submaps = 0;
+  int loop_query_keyframes = 1, loop_wide_query_keyframes = 1, loop_wide_target_submaps = 0;
   double loop_query_min_score = 0.35;
   // Graph
   double sequential_sigma_xy = 0.02, sequential_sigma_phi = 0.0087;
@@ -102,7 +102,7 @@ void declare_options(Keys& k, RefineOptions& o) {
   k.add("loop_wide_follow", o.loop_wide_follow, "Look for a wide match's confirmation where it puts the next keyframes (else only independent matches confirm it).");
   k.add("loop_query_keyframes", o.loop_query_keyframes, "Keyframes (this one and those before it) whose points the near loop search places on an old submap (1: the keyframe's scan alone); the scan alone must then pass the score checks there.");
   k.add("loop_wide_query_keyframes", o.loop_wide_query_keyframes, "The same for the wide search (a row of look-alike rooms needs more of the corridor than one scan).");
-  k.add("loop_target_submaps", o.loop_target_submaps, "Loop searches match against each candidate submap merged with this many old neighbours on each side (0: the submap alone), so that a local-submap query does not fit best where it overlaps one small submap most.");
+  k.add("loop_wide_target_submaps", o.loop_wide_target_submaps, "The wide search matches against each candidate submap merged with this many old neighbours on each side (0: the submap alone), so that a wider query does not fit best where it overlaps a small submap most.");
   k.add("loop_query_min_score", o.loop_query_min_score, "Mean likelihood of a local submap's points below which the search prunes (with more than one query keyframe).");
   k.add("sequential_sigma_xy", o.sequential_sigma_xy, "m; sequential edge std-dev.");
   k.add("sequential_sigma_phi", o.sequential_sigma_phi, "rad; sequential edge std-dev.");
