@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "slam/localization/clusters.hpp"
 #include "slam/localization/kld.hpp"
@@ -26,6 +27,20 @@ std::vector<double> normalised(const std::vector<double>& log_w) {
   for (std::size_t i = 0; i < w.size(); ++i) sum += w[i] = std::isfinite(log_w[i]) ? std::exp(log_w[i] - top) : 0.0;
   for (double& x : w) x /= sum;
   return w;
+}
+
+// The prior-weighted mean likelihood, in logs, of the best tenth (at least
+// five) of `fits` (log-likelihood, prior weight); -inf if there are none.
+// Reorders `fits`.
+double best_fits_evidence(std::vector<std::pair<double, double>>& fits) {
+  const std::size_t m = std::min(fits.size(), std::max<std::size_t>(5, fits.size() / 10));
+  if (m == 0) return -std::numeric_limits<double>::infinity();
+  std::nth_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m - 1), fits.end(), std::greater<>());
+  double peak = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m; ++i) peak = std::max(peak, fits[i].first);
+  double sum = 0, mass = 0;
+  for (std::size_t i = 0; i < m; ++i) sum += fits[i].second * std::exp(fits[i].first - peak), mass += fits[i].second;
+  return peak + std::log(sum / mass);
 }
 
 }  // namespace
@@ -125,23 +140,75 @@ std::size_t Localizer::particle_count() const {
 void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const ScanModel& scan) {
   if (!started_) throw std::logic_error("Localizer::update before start_global / start_at");
   const mrpt::poses::CPose2D motion = odometry - odometry_at_update_;
-  if (updated_) {
-    distance_ += odometry.distanceTo(odometry_last_);
-    // While the search goes on, a floor on the motion noise lets the few
-    // particles at a place, which rarely start on its peak, find it
-    // (roughening, Gordon et al. 1993); a new rival, split off from the
-    // cloud's particles there, gets it until it settles. The cloud and the
-    // settled rivals move alike, so their evidence compares.
-    odometry::MotionNoise roam = noise_;
-    roam.xy_min = std::max(roam.xy_min, 0.03);
-    roam.theta_min = std::max(roam.theta_min, 0.015);
-    for (std::size_t k = 0; k < components_.size(); ++k) {
-      const bool settling = !converged_ || (k > 0 && components_[k].age < options_.convergence.updates);
-      for (auto& p : components_[k].poses) p = p + (settling ? roam : noise_).sample(motion, rng_);
-    }
-  }
+  if (updated_) move_particles(odometry, motion);
   odometry_last_ = odometry_at_update_ = odometry;
+  leave_rivals_places();
 
+  std::vector<std::vector<Score>> scores;
+  double w_avg = 0;
+  const double temperature = score_components(scan, scores, w_avg);
+  const bool coast = coasting(scores, motion);
+  update_shares(weigh_components(scores, temperature));
+
+  UpdateRecord rec;
+  rec.t = t;
+  rec.distance = distance_;
+  rec.particles = particle_count();
+  rec.quality = w_avg;
+  rec.coasting = coast;
+  rec.temperature = temperature;
+
+  summarise_rivals(scores);
+  const std::vector<std::size_t> alive = drop_faded_components();
+
+  // The cloud's places.
+  const auto& co = options_.convergence;
+  const auto& cloud = components_[0];
+  const std::vector<double> w = normalised(cloud.log_weights);
+  std::vector<double> quality(cloud.poses.size());
+  for (std::size_t i = 0; i < quality.size(); ++i) quality[i] = scores[alive[0]][i].quality;
+  std::vector<std::size_t> labels;
+  const auto clusters = find_clusters(cloud.poses, w, &quality, co.cluster_xy, co.cluster_theta, &labels);
+  double s2 = 0;
+  for (double x : w) s2 += x * x;
+  rec.ess = s2 > 0 ? 1.0 / s2 : 0.0;
+  merge_rivals(clusters);
+
+  Estimate e = heaviest_place(clusters);
+  if (!coast) judge(e, w_avg, t);
+  e.converged = converged_;
+  if (converged_ && !coast) e.pose = scan.refine(e.pose);
+  estimate_ = e;
+  estimate_at_update_ = e.pose;
+  rec.w_slow = w_slow_;
+  rec.w_fast = w_fast_;
+
+  // New rivals from the cloud's other places, while the search goes on.
+  if (!converged_) spawn_rivals(clusters, labels, w);
+  resample(coast, rec);
+  rec.resampled_to = particle_count();
+  rec.estimate = estimate_;
+  history_.push_back(rec);
+  updated_ = true;
+}
+
+void Localizer::move_particles(const mrpt::poses::CPose2D& odometry, const mrpt::poses::CPose2D& motion) {
+  distance_ += odometry.distanceTo(odometry_last_);
+  // While the search goes on, a floor on the motion noise lets the few
+  // particles at a place, which rarely start on its peak, find it
+  // (roughening, Gordon et al. 1993); a new rival, split off from the
+  // cloud's particles there, gets it until it settles. The cloud and the
+  // settled rivals move alike, so their evidence compares.
+  odometry::MotionNoise roam = noise_;
+  roam.xy_min = std::max(roam.xy_min, 0.03);
+  roam.theta_min = std::max(roam.theta_min, 0.015);
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const bool settling = !converged_ || (k > 0 && components_[k].age < options_.convergence.updates);
+    for (auto& p : components_[k].poses) p = p + (settling ? roam : noise_).sample(motion, rng_);
+  }
+}
+
+void Localizer::leave_rivals_places() {
   // A place belongs to one component: cloud particles that drifted into a
   // rival's place leave the cloud.
   if (components_.size() > 1)
@@ -151,18 +218,23 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
           components_[0].log_weights[i] = -std::numeric_limits<double>::infinity();
           break;
         }
+}
 
-  // Scores, and one temperature for every component, so their evidence compares.
-  const std::size_t nc = components_.size();
-  std::vector<std::vector<Score>> scores(nc);
-  double temperature = 1, w_avg = 0;
-  for (std::size_t k = 0; k < nc; ++k) {
-    auto& c = components_[k];
+double Localizer::score_components(const ScanModel& scan, std::vector<std::vector<Score>>& scores, double& w_avg) const {
+  // One temperature for every component, so their evidence compares.
+  scores.assign(components_.size(), {});
+  double temperature = 1;
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const auto& c = components_[k];
     scan.score(c.poses, scores[k]);
     temperature = std::max(temperature, tempering(c.log_weights, scores[k]));
     const auto prior = normalised(c.log_weights);
     for (std::size_t i = 0; i < c.poses.size(); ++i) w_avg += c.share * prior[i] * scores[k][i].quality;
   }
+  return temperature;
+}
+
+bool Localizer::coasting(std::vector<std::vector<Score>>& scores, const mrpt::poses::CPose2D& motion) {
   // A scan the map explains nowhere near the tracked robot (people, a door
   // opened, a stretch the map got wrong) says nothing about where it is:
   // once converged, such an update only moves the particles (they coast on
@@ -179,13 +251,17 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   if (coast)
     for (auto& sc : scores)
       for (auto& x : sc) x.log_likelihood = 0;
+  return coast;
+}
+
+std::vector<double> Localizer::weigh_components(const std::vector<std::vector<Score>>& scores, double temperature) {
   // Each component's share grows with how well its place explains the scan:
   // the prior-weighted mean likelihood of its best particles (a tenth, at
   // least five), not of all of them, so a component's spread (a rival just
   // split off, the cloud's stragglers) does not count against its place.
-  std::vector<double> log_share(nc);
+  std::vector<double> log_share(components_.size());
   std::vector<std::pair<double, double>> fits;  // (log-likelihood, prior weight)
-  for (std::size_t k = 0; k < nc; ++k) {
+  for (std::size_t k = 0; k < components_.size(); ++k) {
     auto& c = components_[k];
     const auto prior = normalised(c.log_weights);
     fits.clear();
@@ -197,18 +273,13 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
       top = std::max(top, c.log_weights[i]);
     }
     for (double& l : c.log_weights) l -= top;  // bounded
-    const std::size_t m = std::min(fits.size(), std::max<std::size_t>(5, fits.size() / 10));
-    double evidence = -std::numeric_limits<double>::infinity();
-    if (m > 0) {
-      std::nth_element(fits.begin(), fits.begin() + static_cast<std::ptrdiff_t>(m - 1), fits.end(), std::greater<>());
-      double peak = -std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < m; ++i) peak = std::max(peak, fits[i].first);
-      double sum = 0, mass = 0;
-      for (std::size_t i = 0; i < m; ++i) sum += fits[i].second * std::exp(fits[i].first - peak), mass += fits[i].second;
-      evidence = peak + std::log(sum / mass);
-    }
-    log_share[k] = std::log(std::max(c.share, 1e-300)) + evidence;
+    log_share[k] = std::log(std::max(c.share, 1e-300)) + best_fits_evidence(fits);
   }
+  return log_share;
+}
+
+void Localizer::update_shares(std::vector<double> log_share) {
+  const std::size_t nc = components_.size();
   // The places' shares forget a little of their past at each update (map
   // errors repeat at every scan of a place, so its evidence is not
   // independent from scan to scan): a steady difference in fit still
@@ -237,33 +308,30 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
   const auto shares = normalised(log_share);
   for (std::size_t k = 0; k < nc; ++k)
     if (std::isfinite(log_share[k])) components_[k].share = shares[k] * (1 - settling);
+}
 
-  UpdateRecord rec;
-  rec.t = t;
-  rec.distance = distance_;
-  rec.particles = particle_count();
-  rec.quality = w_avg;
-  rec.coasting = coast;
-  rec.temperature = temperature;
-
+void Localizer::summarise_rivals(const std::vector<std::vector<Score>>& scores) {
   // Each rival's place.
-  const auto& co = options_.convergence;
-  for (std::size_t k = 1; k < nc; ++k) {
+  for (std::size_t k = 1; k < components_.size(); ++k) {
     auto& r = components_[k];
     std::vector<double> q(r.poses.size());
     for (std::size_t i = 0; i < q.size(); ++i) q[i] = scores[k][i].quality;
     r.summary = find_clusters(r.poses, normalised(r.log_weights), &q, 1e9, 2 * M_PI).front();
   }
+}
+
+std::vector<std::size_t> Localizer::drop_faded_components() {
   // Rivals end when the scans leave them too little of the belief; a cloud
   // that lost out to its rivals hands over to the best of them.
+  const double min_share = options_.convergence.rival_min_share;
   std::vector<std::size_t> alive;  // component -> its scores
-  for (std::size_t k = 0; k < nc; ++k) alive.push_back(k);
+  for (std::size_t k = 0; k < components_.size(); ++k) alive.push_back(k);
   for (std::size_t k = components_.size(); k-- > 1;)
-    if (components_[k].share < co.rival_min_share) {
+    if (components_[k].share < min_share) {
       components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(k));
       alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(k));
     }
-  if (components_.size() > 1 && components_[0].share < co.rival_min_share) {
+  if (components_.size() > 1 && components_[0].share < min_share) {
     std::size_t best = 1;
     for (std::size_t k = 2; k < components_.size(); ++k)
       if (components_[k].share > components_[best].share) best = k;
@@ -272,29 +340,20 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(best));
     alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(best));
   }
-  auto renormalise = [&] {
-    double total = 0;
-    for (const auto& c : components_) total += c.share;
-    for (auto& c : components_) c.share /= total;
-  };
-  renormalise();
+  double total = 0;
+  for (const auto& c : components_) total += c.share;
+  for (auto& c : components_) c.share /= total;
+  return alive;
+}
 
-  // The cloud's places.
-  auto& cloud = components_[0];
-  const std::vector<double> w = normalised(cloud.log_weights);
-  std::vector<double> quality(cloud.poses.size());
-  for (std::size_t i = 0; i < quality.size(); ++i) quality[i] = scores[alive[0]][i].quality;
-  std::vector<std::size_t> labels;
-  const auto clusters = find_clusters(cloud.poses, w, &quality, co.cluster_xy, co.cluster_theta, &labels);
-  double s2 = 0;
-  for (double x : w) s2 += x * x;
-  rec.ess = s2 > 0 ? 1.0 / s2 : 0.0;
+void Localizer::merge_rivals(const std::vector<Cluster>& clusters) {
   // Rivals that reached a place the cloud holds too, or another rival's,
   // are one place: the heavier keeps it and takes their share.
+  auto& cloud = components_[0];
   for (std::size_t k = components_.size(); k-- > 1;) {
     auto& r = components_[k];
     bool merged = false;
-    if (!clusters.empty() && cloud.share * clusters.front().weight >= co.ambiguous_weight &&
+    if (!clusters.empty() && cloud.share * clusters.front().weight >= options_.convergence.ambiguous_weight &&
         !distinct(r.summary.mean, clusters.front().mean)) {
       cloud.share += r.share;
       merged = true;
@@ -306,7 +365,9 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
       }
     if (merged) components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(k));
   }
+}
 
+Estimate Localizer::heaviest_place(const std::vector<Cluster>& clusters) const {
   // The estimate: the heaviest place, over the cloud's clusters and the rivals.
   struct Place {
     double weight;
@@ -331,38 +392,25 @@ void Localizer::update(double t, const mrpt::poses::CPose2D& odometry, const Sca
     e.second = places[k].cluster->mean;
     e.second_weight = places[k].weight;
     e.second_quality = places[k].cluster->quality;
-    e.ambiguous = e.second_weight >= co.ambiguous_weight;
+    e.ambiguous = e.second_weight >= options_.convergence.ambiguous_weight;
     break;
   }
-  if (!coast) judge(e, w_avg, t);
-  e.converged = converged_;
-  if (converged_ && !coast) e.pose = scan.refine(e.pose);
-  estimate_ = e;
-  estimate_at_update_ = e.pose;
-  rec.w_slow = w_slow_;
-  rec.w_fast = w_fast_;
+  return e;
+}
 
-  // New rivals from the cloud's other places, while the search goes on.
-  if (!converged_) spawn_rivals(clusters, labels, w);
-
+void Localizer::resample(bool coast, UpdateRecord& rec) {
   // Augmented MCL: inject random particles into the cloud when the
   // short-term fit falls well below the long-term one.
   const auto& r = options_.recovery;
   double inject = 0;
   if (r.enabled && w_slow_ > 0 && !coast) inject = std::clamp(1.0 - w_fast_ / (r.threshold * w_slow_), 0.0, r.max_share);
-  {
-    const std::vector<double> wc = normalised(components_[0].log_weights);
-    double c2 = 0;
-    for (double x : wc) c2 += x * x;
-    if (inject > 0 || 1.0 / c2 < options_.resample_threshold * static_cast<double>(wc.size()))
-      resample_cloud(wc, inject, rec);
-  }
+  const std::vector<double> wc = normalised(components_[0].log_weights);
+  double c2 = 0;
+  for (double x : wc) c2 += x * x;
+  if (inject > 0 || 1.0 / c2 < options_.resample_threshold * static_cast<double>(wc.size()))
+    resample_cloud(wc, inject, rec);
   for (std::size_t k = 1; k < components_.size(); ++k)
     resample_rival(components_[k], normalised(components_[k].log_weights));
-  rec.resampled_to = particle_count();
-  rec.estimate = estimate_;
-  history_.push_back(rec);
-  updated_ = true;
 }
 
 double Localizer::tempering(const std::vector<double>& log_weights, const std::vector<Score>& scores) const {

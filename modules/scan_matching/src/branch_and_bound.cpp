@@ -33,6 +33,26 @@ std::vector<std::vector<std::pair<int, int>>> rotated_cells(const std::vector<Po
   return cells;
 }
 
+/// The window's prior (<= 1) at a candidate's offset from the guess, `res` m per cell.
+double prior_weight(const SearchWindow& o, double res, const Candidate& c) {
+  double e = 0;
+  if (o.prior_linear_sigma > 0)
+    e += (c.tx * c.tx + c.ty * c.ty) * res * res / (2 * o.prior_linear_sigma * o.prior_linear_sigma);
+  if (o.prior_angular_sigma > 0) {
+    const double a = c.rot * o.angular_step;
+    e += a * a / (2 * o.prior_angular_sigma * o.prior_angular_sigma);
+  }
+  return std::exp(-e);
+}
+
+/// Whether a candidate lies in the region the window leaves out (near o.exclude).
+bool excluded(const SearchWindow& o, const mrpt::poses::CPose2D& guess, double res, const Candidate& c) {
+  if (o.exclude_radius <= 0) return false;
+  const double dx = guess.x() + c.tx * res - o.exclude.x(), dy = guess.y() + c.ty * res - o.exclude.y();
+  const double da = std::remainder(guess.phi() + c.rot * o.angular_step - o.exclude.phi(), 2 * M_PI);
+  return dx * dx + dy * dy <= o.exclude_radius * o.exclude_radius && std::abs(da) <= o.exclude_angle;
+}
+
 }  // namespace
 
 SearchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, const std::vector<Point2>& points,
@@ -45,26 +65,10 @@ SearchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, cons
   const int nr = o.angular_step > 0 ? static_cast<int>(std::ceil(o.angular / o.angular_step)) : 0;
   const double inv_n = 1.0 / static_cast<double>(points.size());
   const auto cells = rotated_cells(points, guess, nr, o.angular_step, res);
-  auto prior = [&](int r, int tx, int ty) {
-    double e = 0;
-    if (o.prior_linear_sigma > 0) e += (tx * tx + ty * ty) * res * res / (2 * o.prior_linear_sigma * o.prior_linear_sigma);
-    if (o.prior_angular_sigma > 0) {
-      const double a = r * o.angular_step;
-      e += a * a / (2 * o.prior_angular_sigma * o.prior_angular_sigma);
-    }
-    return std::exp(-e);
-  };
   auto score = [&](const LikelihoodGrid& g, int r, int tx, int ty) {
     double sum = 0;
     for (const auto& [i, j] : cells[r + nr]) sum += g.at(i + tx, j + ty);
     return sum * inv_n;
-  };
-
-  auto excluded = [&](const Candidate& c) {
-    if (o.exclude_radius <= 0) return false;
-    const double dx = guess.x() + c.tx * res - o.exclude.x(), dy = guess.y() + c.ty * res - o.exclude.y();
-    const double da = std::remainder(guess.phi() + c.rot * o.angular_step - o.exclude.phi(), 2 * M_PI);
-    return dx * dx + dy * dy <= o.exclude_radius * o.exclude_radius && std::abs(da) <= o.exclude_angle;
   };
   // Level h bounds every translation in [tx, tx + 2^h) x [ty, ty + 2^h); the
   // prior is <= 1, so the bounds hold for the weighted score as well.
@@ -76,8 +80,8 @@ SearchResult correlative_search(const std::vector<LikelihoodGrid>& pyramid, cons
     for (const auto& c : cand) {
       if (c.score <= best_score) return;
       if (h == 0) {
-        if (excluded(c)) continue;
-        const double s = c.score * prior(c.rot, c.tx, c.ty);
+        if (excluded(o, guess, res, c)) continue;
+        const double s = c.score * prior_weight(o, res, c);
         if (s > best_score) best_score = s, winner = c;
         continue;
       }

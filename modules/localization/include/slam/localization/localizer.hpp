@@ -61,6 +61,22 @@ class Localizer {
     Cluster summary;  // the rival's single place (rivals only)
   };
   void start(std::vector<mrpt::poses::CPose2D> poses);
+  // The steps of update(), in order.
+  void move_particles(const mrpt::poses::CPose2D& odometry, const mrpt::poses::CPose2D& motion);
+  void leave_rivals_places();
+  /// Scores every component's particles; returns the shared temperature, adds the mean quality to w_avg.
+  double score_components(const ScanModel& scan, std::vector<std::vector<Score>>& scores, double& w_avg) const;
+  /// Whether this update only coasts on the odometry (then its likelihoods are zeroed).
+  bool coasting(std::vector<std::vector<Score>>& scores, const mrpt::poses::CPose2D& motion);
+  /// Reweights the particles; returns each component's log share times its evidence.
+  std::vector<double> weigh_components(const std::vector<std::vector<Score>>& scores, double temperature);
+  void update_shares(std::vector<double> log_share);
+  void summarise_rivals(const std::vector<std::vector<Score>>& scores);
+  /// Drops faded components; returns, for each left, the index of its scores.
+  std::vector<std::size_t> drop_faded_components();
+  void merge_rivals(const std::vector<Cluster>& clusters);
+  Estimate heaviest_place(const std::vector<Cluster>& clusters) const;
+  void resample(bool coast, UpdateRecord& record);
   void resample_cloud(const std::vector<double>& weights, double inject_share, UpdateRecord& record);
   void resample_rival(Component& r, const std::vector<double>& weights);
   void spawn_rivals(const std::vector<Cluster>& clusters, const std::vector<std::size_t>& labels,
